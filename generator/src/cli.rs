@@ -18,6 +18,7 @@ use crate::spectra::{self, Ims};
 
 mod assess;
 mod campaign;
+mod compare;
 mod decode;
 mod replay;
 mod vehicle_cmds;
@@ -61,6 +62,9 @@ pub enum CliError {
     /// The designer's check failed.
     #[error("assessment failed")]
     Assess(#[from] crate::assess::AssessError),
+    /// A sensitivity comparison failed.
+    #[error("comparison failed")]
+    Compare(#[from] crate::sensitivity::SensitivityError),
     /// The finite-element bridge or the coupled train-bridge model failed.
     #[error("vehicle-bridge model failed")]
     Vbi(#[from] crate::vbi::VbiError),
@@ -104,6 +108,7 @@ generator spectrum suite:5 --bridge-freq 2.0 --csv spec.csv --plot spec.svg\n  \
 generator suite --out suite --fema ../shared/records/fema-p695-far-field\n  \
 generator campaign                       # the built-in suite, 19 frequencies, writes out/campaign\n  \
 generator campaign --records ../shared/records/fema-p695-far-field --bake-into tables\n  \
+generator compare --run \"300 km/h=tables/results\" --run \"150 km/h=out/v150\"\n  \
 generator simulate ../shared/records/fema-p695-far-field/RSN953_NORTHR_MUL009.AT2 --pga 2 --bridge-freq 2\n  \
 generator sweep\n  \
 generator modes";
@@ -138,6 +143,8 @@ pub enum Command {
     Verify(verify::VerifyArgs),
     /// Merges the shard folders of a sharded campaign into one campaign's outputs.
     Merge(campaign::MergeArgs),
+    /// Compares the fragility of several campaigns (sensitivity to speed, irregularity...).
+    Compare(compare::CompareArgs),
     /// One simulation of the vehicle on a bridge deck under a scaled ground motion.
     Simulate(vehicle_cmds::SimulateArgs),
     /// Frequency sweep of the vehicle under sinusoidal lateral rail excitation.
@@ -167,6 +174,7 @@ impl Cli {
             Command::Campaign(a) => campaign::run(a),
             Command::Verify(a) => verify::run(a),
             Command::Merge(a) => campaign::run_merge(a),
+            Command::Compare(a) => compare::run(a),
             Command::Simulate(a) => vehicle_cmds::run_simulate(a),
             Command::Sweep(a) => vehicle_cmds::run_sweep(a),
             Command::Modes(a) => vehicle_cmds::run_modes(a),

@@ -25,6 +25,7 @@ pub mod records;
 pub mod replay;
 pub mod report;
 pub mod runner;
+pub mod sensitivity;
 pub mod spectra;
 pub mod stats;
 pub mod track;
