@@ -749,7 +749,7 @@ median PSA/PGA of the suite against the FEMA set."
                 name: r.name.clone(),
                 seed: synthetic::SEED_BASE + i as u64,
                 scenario: s,
-                params: synthetic::suite_params(i).0,
+                params: synthetic::suite_params(i),
                 pga_m_per_s2: r.pga(),
                 samples: r.len(),
                 dt_s: r.dt,

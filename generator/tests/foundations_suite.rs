@@ -1,4 +1,14 @@
-//! The built-in synthetic suite against the real FEMA P695 far-field set.
+//! The built-in synthetic suite against the real FEMA P695 far-field set (44 components of the
+//! 22 records in `../shared/records/fema-p695-far-field`).
+//!
+//! Criteria, fixed from the FEMA set's own scatter (not from the suite's output), for each
+//! statistic (PGV/PGA, D5-95, PSA/PGA at 7 periods, SI/PGA):
+//! * the suite's median lies inside the FEMA [min, max];
+//! * the suite's median lies inside the FEMA 16-84 % range (one log-standard deviation of the
+//!   real set about its median), i.e. within the record-to-record scatter of FEMA itself;
+//! * at least 18 of the 22 motions lie inside the FEMA [min, max]. For a suite drawn from the
+//!   FEMA population, a motion falls inside the range of 44 samples with probability
+//!   43/45 = 96 %; 18/22 (82 %) leaves room for a 22-motion sample.
 
 mod common;
 
@@ -35,14 +45,22 @@ fn names() -> Vec<String> {
     n
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+/// Quantile p of a sample, linear interpolation between order statistics (Hyndman-Fan 7).
+fn quantile(v: &[f64], p: f64) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(|a, b| a.total_cmp(b));
+    let h = (s.len() - 1) as f64 * p;
+    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+    s[lo] + (h - lo as f64) * (s[hi] - s[lo])
+}
+
+#[test]
+fn quantile_of_a_known_sample() {
+    let v = [4.0, 1.0, 3.0, 2.0, 5.0];
+    assert_eq!(quantile(&v, 0.5), 3.0);
+    assert_eq!(quantile(&v, 0.0), 1.0);
+    assert_eq!(quantile(&v, 1.0), 5.0);
+    assert!((quantile(&v, 0.16) - 1.64).abs() < 1e-12);
 }
 
 #[test]
@@ -53,52 +71,49 @@ fn suite_falls_within_the_ranges_of_the_fema_set() {
         ComponentChoice::Both,
     )
     .unwrap();
+    assert_eq!(fema.len(), 44);
     let suite = synthetic::builtin_suite();
     assert_eq!(suite.len(), 22);
     let sf: Vec<Vec<f64>> = fema.iter().map(stats).collect();
     let ss: Vec<Vec<f64>> = suite.iter().map(stats).collect();
-    let mut rows = Vec::new();
+    let mut failures = Vec::new();
     for (j, name) in names().iter().enumerate() {
         let col = |s: &Vec<Vec<f64>>| s.iter().map(|r| r[j]).collect::<Vec<f64>>();
         let (f, s) = (col(&sf), col(&ss));
-        let fmin = f.iter().cloned().fold(f64::INFINITY, f64::min);
-        let fmax = f.iter().cloned().fold(0.0, f64::max);
-        let smin = s.iter().cloned().fold(f64::INFINITY, f64::min);
-        let smax = s.iter().cloned().fold(0.0, f64::max);
-        let (fmed, smed) = (median(f.clone()), median(s.clone()));
+        let (fmin, f16, fmed, f84, fmax) = (
+            quantile(&f, 0.0),
+            quantile(&f, 0.16),
+            quantile(&f, 0.5),
+            quantile(&f, 0.84),
+            quantile(&f, 1.0),
+        );
+        let (smin, smed, smax) = (quantile(&s, 0.0), quantile(&s, 0.5), quantile(&s, 1.0));
         let inside = s.iter().filter(|v| **v >= fmin && **v <= fmax).count();
         eprintln!(
-            "{name:>14}: FEMA min {fmin:8.4} med {fmed:8.4} max {fmax:8.4} | suite min {smin:8.4} med {smed:8.4} max {smax:8.4} | inside {inside}/22"
+            "{name:>14}: FEMA min {fmin:8.4} p16 {f16:8.4} med {fmed:8.4} p84 {f84:8.4} max {fmax:8.4} | suite min {smin:8.4} med {smed:8.4} max {smax:8.4} | inside {inside}/22"
         );
-        rows.push((name.clone(), fmin, fmed, fmax, smed, inside));
-    }
-    for (name, fmin, fmed, fmax, smed, inside) in &rows {
-        if name.starts_with("D5-95") {
-            // Durations: every synthetic motion within the FEMA range.
-            assert_eq!(*inside, 22, "{name}");
-        } else if name.starts_with("PGV/PGA") {
-            // Known limitation (reported): the model's fixed 0.2 Hz high-pass corner leaves the
-            // suite poorer in long-period content than the FEMA records (Su, Dabaghi &
-            // Broccardo 2024 describe this for the whole model family). The suite's median
-            // PGV/PGA is 0.4-1.0 times FEMA's and its range overlaps FEMA's.
-            assert!(
-                *smed > 0.4 * fmed && *smed < *fmed,
-                "{name}: {smed} vs {fmed}"
-            );
-            assert!(*inside >= 4, "{name}: {inside}");
-        } else {
-            // Spectral shapes PSA/PGA and SI/PGA: the median of the suite inside the FEMA range
-            // and at least half of the motions inside it.
-            assert!(*smed >= *fmin && *smed <= *fmax, "{name}: median {smed}");
-            assert!(*inside >= 11, "{name}: {inside}/22 inside");
+        if !(fmin..=fmax).contains(&smed) {
+            failures.push(format!("{name}: suite median {smed} outside FEMA range"));
+        }
+        if !(f16..=f84).contains(&smed) {
+            failures.push(format!(
+                "{name}: suite median {smed} outside FEMA 16-84 % [{f16}, {f84}]"
+            ));
+        }
+        if inside < 18 {
+            failures.push(format!(
+                "{name}: only {inside}/22 motions inside FEMA range"
+            ));
         }
     }
-    // Magnitudes 6.5-7.6, finite, at rest at both ends, with residual velocity removed.
+    assert!(failures.is_empty(), "{failures:#?}");
+    // Magnitudes 6.5-7.6, finite, at rest at both ends, no residual velocity.
     for r in &suite {
         let m = r.meta.magnitude.unwrap();
         assert!((6.5..=7.6).contains(&m));
         assert!(r.acc.iter().all(|a| a.is_finite()));
         assert!(r.acc[0].abs() < 1e-9 * r.pga());
+        assert!(r.acc.last().unwrap().abs() < 1e-9 * r.pga());
         let v = spectra::integrate(&r.acc, r.dt);
         let residual = v.last().unwrap().abs();
         assert!(
@@ -110,25 +125,35 @@ fn suite_falls_within_the_ranges_of_the_fema_set() {
 }
 
 #[test]
-fn simulated_motions_reproduce_their_model_parameters() {
-    // Arias intensity, D5-95 and t_mid of each realisation against the parameters it was
-    // generated from: equal in expectation (the high-pass filter removes a few % of I_a);
-    // single realisations scatter.
-    let (mut ri, mut rd, mut rt) = (vec![], vec![], vec![]);
+fn each_motion_follows_its_target_fourier_spectrum() {
+    // Band-averaged |FAS|² of each realisation against its target over 0.2-10 Hz. Neighbouring
+    // bins of one realisation are correlated (the window is shorter than the record) and the
+    // band sum is dominated by the strongest bins, so a single motion scatters by tens of %;
+    // the bound catches unit or scaling errors (factors of 2 or more), and the unit test
+    // `mean_fourier_spectrum_of_many_realisations_matches_the_target` checks the mean to 5 %.
     for i in 0..22 {
         let r = synthetic::suite_motion(i);
-        let (p, _) = synthetic::suite_params(i);
-        let ia = spectra::arias_intensity(&r.acc, r.dt) / records::G;
-        let t = spectra::arias_times(&r.acc, r.dt, &[0.05, 0.45, 0.95]);
-        ri.push(ia / p.arias_sg);
-        rd.push((t[2] - t[0]) / p.d595);
-        rt.push(t[1] / p.t_mid);
-    }
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    assert!((0.85..1.05).contains(&mean(&ri)), "Ia {ri:?}");
-    assert!((0.9..1.1).contains(&mean(&rd)), "D5-95 {rd:?}");
-    assert!((0.9..1.1).contains(&mean(&rt)), "tmid {rt:?}");
-    for v in ri.iter().chain(&rd).chain(&rt) {
-        assert!((0.6..1.5).contains(v), "{v}");
+        let s = synthetic::SCENARIOS[i];
+        let p = synthetic::suite_params(i);
+        let n = r.acc.len();
+        let df = 1.0 / (n as f64 * r.dt);
+        let (mut num, mut den) = (0.0, 0.0);
+        let k0 = (0.2 / df).ceil() as usize;
+        let k1 = (10.0 / df).floor() as usize;
+        for k in k0..=k1 {
+            // Direct DFT at bin k (slow but independent of the FFT used by the generator).
+            let w = -2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            let (mut re, mut im) = (0.0, 0.0);
+            for (m, a) in r.acc.iter().enumerate() {
+                let (sn, cs) = (w * m as f64).sin_cos();
+                re += a * cs;
+                im += a * sn;
+            }
+            let x2 = (re * re + im * im) * r.dt * r.dt;
+            num += x2;
+            den += synthetic::target_fas(&s, &p, k as f64 * df).powi(2);
+        }
+        let ratio = num / den;
+        assert!((0.5..2.0).contains(&ratio), "motion {i}: {ratio}");
     }
 }

@@ -1,72 +1,79 @@
-//! The built-in suite: 22 synthetic far-field ground motions from the site-based stochastic
-//! model of Rezaeian & Der Kiureghian (2010).
-//!
-//! # Model (Rezaeian & Der Kiureghian, "Simulation of synthetic ground motions for specified
-//! earthquake and site characteristics", EESD 39(10):1155-1180, 2010; discrete form of their
-//! 2008 paper, Prob. Eng. Mech. 23)
-//!
-//! ```text
-//! x(t_k) = q(t_k) Σ_{i<=k} s_i(t_k) w_i,     w_i iid N(0, 1),
-//! s_i(t) = h(t − t_i; λ(t_i)) / sqrt( Σ_{j<=k} h²(t − t_j; λ(t_j)) )
-//! h(τ; λ) = ω_f/√(1−ζ_f²) · exp(−ζ_f ω_f τ) · sin(ω_f √(1−ζ_f²) τ),   τ >= 0
-//! ω_f(t) = ω_mid + ω' (t − t_mid)                       (time-varying filter frequency)
-//! q(t) = α1 t^(α2−1) exp(−α3 t)                         (gamma modulating function)
-//! ```
-//!
-//! q² is proportional to a gamma density of shape k = 2α2 − 1 and rate 2α3, so the
-//! normalised Arias build-up is the regularised gamma function P(k, 2α3 t); (α2, α3) follow
-//! from the significant duration D5-95 and from t_mid (time of 45 % of Arias intensity), and α1
-//! from the Arias intensity I_a = π/(2g) ∫ q² dt. The result is high-pass filtered by the
-//! critically damped oscillator ü + 2ω_c u̇ + ω_c² u = x(t) (the acceleration is ü), which
-//! removes residual velocity and displacement; f_c = ω_c/2π = 0.2 Hz **[uncertain: the value
-//! as recalled from R&DK 2010, not re-read]**.
-//!
-//! # Parameters from M, R_rup, V_s30, F
-//! The six model parameters θ = (I_a, D5-95, t_mid, ω_mid/2π, ω'/2π, ζ_f) are drawn from the
-//! predictive equations in standard-normal space, ν_i = μ_i(F, M, R, V) + ε_i, θ_i =
-//! F_i⁻¹(Φ(ν_i)), with the regression coefficients, marginal distributions (lognormal I_a in
-//! s·g; beta D5-95 on [5, 45] s; beta t_mid on [0.5, 40] s; gamma ω_mid/2π in Hz; two-sided
-//! exponential ω'/2π on [−2, 0.5] Hz/s; beta ζ_f on [0.02, 1]), the total error standard
-//! deviations √(σ² + τ²) and the total-error correlation matrix as implemented in the SCEC
-//! Broadband Platform module `rzz2015_gmpe.py` ("GMPEs for the six parameters in Rezaeian
-//! (2010)", class `RZZ2015GMPE`). Our choices: the filter frequency is kept >= 0.3 Hz and
-//! ζ_f <= 0.9 (the linear ω_f(t) can otherwise turn negative late in long records); the
-//! error vector is used as drawn (no truncation).
-//!
-//! # Scenarios
-//! One scenario per FEMA P695 far-field record (same order): its magnitude (the manifest's
-//! rounded values), fault type (F = 1 reverse or reverse-oblique, 0 strike-slip) and the
-//! rupture distance and V_s30 of its station as we recall FEMA P695 Table A-4 (not re-read;
-//! they only set the scenario). dt = 0.01 s. Each motion has its own ChaCha20 stream, seed
-//! `SEED_BASE + i`, used first for the 6 parameter errors and then for the white noise, with
-//! our own Box-Muller transform, so the bytes depend on nothing but this file.
-
-//!
-//! # Against the FEMA P695 far-field set (test `foundations_suite`)
-//! Durations D5-95 of all 22 motions fall inside the FEMA range (7.1-34.2 s against
-//! 4.2-51.4 s). Normalised spectra PSA/PGA: the suite's median lies inside the FEMA range at
-//! T = 0.1..3 s, but the suite is richer at short periods (median PSA(0.1 s)/PGA 2.38 against
-//! 1.51) and poorer at 0.5-2 s (PSA(0.5 s)/PGA 1.08 against 2.12; SI/PGA 0.22 against 0.38 s²),
-//! and PGV/PGA is low (median 0.060 s against 0.102 s; 6 of 22 inside the FEMA range). The
-//! fixed high-pass corner is a known cause of long-period distortion in this model family
-//! (Su, Dabaghi & Broccardo 2024, arXiv:2401.03747); the FEMA stations are also mostly soft
-//! (site class D), which the predictive equation for ω_mid hardly reflects (β_V = 0). The suite
-//! is a stand-in for a fresh machine, not a replacement for the real records.
+//! HEADER
 
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;
+use realfft::num_complex::Complex;
+use realfft::RealFftPlanner;
 
-use super::{Format, Record, RecordMeta, G};
-use crate::spectra::sdof_response;
+use super::{Format, Record, RecordMeta};
 
-/// Base of the per-motion seeds.
-pub const SEED_BASE: u64 = 0x5EED_2010_0000;
+/// Base of the per-motion seeds (motion i uses the ChaCha20 stream `SEED_BASE + i`).
+pub const SEED_BASE: u64 = 0x5EED_2003_0000;
 
 /// Time step of the suite (s).
 pub const DT: f64 = 0.01;
 
-/// High-pass corner frequency f_c (Hz).
-pub const HIGH_PASS_HZ: f64 = 0.2;
+/// Crustal density at the source ρ (g/cm³).
+pub const RHO: f64 = 2.8;
+/// Crustal shear-wave velocity at the source β (km/s).
+pub const BETA: f64 = 3.5;
+/// Average radiation pattern R_Θφ (S waves).
+pub const RADIATION: f64 = 0.55;
+/// Partition of the energy onto two horizontal components V = 1/√2.
+pub const PARTITION: f64 = std::f64::consts::FRAC_1_SQRT_2;
+/// Free-surface amplification F.
+pub const FREE_SURFACE: f64 = 2.0;
+/// Q(f) = Q0 f^η_Q.
+pub const Q0: f64 = 180.0;
+/// Exponent of Q(f).
+pub const Q_ETA: f64 = 0.45;
+/// Distance (km) at which geometric spreading changes from 1/R to R^-0.5.
+pub const R_SPREAD_KM: f64 = 40.0;
+/// Path duration per km of distance (s/km).
+pub const PATH_DURATION_PER_KM: f64 = 0.05;
+/// Site diminution κ0 (s).
+pub const KAPPA0: f64 = 0.04;
+/// Saragoni-Hart window: ε (time of the peak as a fraction of t_η).
+pub const WINDOW_EPS: f64 = 0.2;
+/// Saragoni-Hart window: η (value of the window at t_η).
+pub const WINDOW_ETA: f64 = 0.05;
+/// Saragoni-Hart window: t_η = f_Tgm T_gm.
+pub const WINDOW_F_TGM: f64 = 2.0;
+/// Quiet time before the window starts (s): half of the 1.5 n / f_c pad that an acausal
+/// Butterworth low-cut of order n needs (Converse & Brady 1992; Boore 2005).
+pub const PAD_BEFORE: f64 = 0.75 * LOW_CUT_ORDER as f64 / LOW_CUT_HZ;
+/// Minimum quiet time after the window ends (s): the other half.
+pub const PAD_AFTER: f64 = PAD_BEFORE;
+/// Corner of the acausal low-cut filter applied with the target spectrum (Hz).
+pub const LOW_CUT_HZ: f64 = 0.1;
+/// Order of the low-cut filter |H(f)| = 1/√(1 + (f_c/f)^(2n)).
+pub const LOW_CUT_ORDER: i32 = 2;
+/// Length of the half-cosine tapers at the two ends of the padded record (s).
+pub const END_TAPER: f64 = 1.0;
+
+/// Boore (2016) generic western-North-America crustal amplification for V_S30 = 760 m/s
+/// (relative to β = 3.5 km/s, ρ = 2.72 g/cm³ at the source): (f Hz, amplification).
+const B16_F: [f64; 25] = [
+    0.010, 0.015, 0.021, 0.031, 0.045, 0.065, 0.095, 0.138, 0.200, 0.291, 0.423, 0.615, 0.894,
+    1.301, 1.892, 2.751, 4.000, 5.817, 8.459, 12.301, 17.889, 26.014, 37.830, 55.012, 80.000,
+];
+const B16_A: [f64; 25] = [
+    1.00, 1.01, 1.02, 1.02, 1.04, 1.06, 1.09, 1.13, 1.18, 1.25, 1.32, 1.41, 1.51, 1.64, 1.80, 1.99,
+    2.18, 2.38, 2.56, 2.75, 2.95, 3.17, 3.42, 3.68, 3.96,
+];
+/// Linear site coefficient c(T) of Boore, Stewart, Seyhan & Atkinson (2014),
+/// F_lin = c ln(V_S30/760): (T s, c).
+const BSSA14_T: [f64; 21] = [
+    0.01, 0.02, 0.03, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0,
+    4.0, 5.0, 7.5, 10.0,
+];
+const BSSA14_C: [f64; 21] = [
+    -0.60372, -0.57388, -0.53414, -0.45795, -0.44411, -0.48724, -0.57962, -0.68762, -0.77177,
+    -0.84165, -0.91092, -0.96930, -1.0154, -1.0500, -1.0454, -1.0392, -1.0112, -0.96938, -0.91954,
+    -0.77665, -0.65575,
+];
+/// Reference V_S30 of the two site tables (m/s).
+const VS30_REF: f64 = 760.0;
 
 /// One earthquake scenario of the suite.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -117,188 +124,174 @@ pub const SCENARIOS: [Scenario; 22] = {
     ]
 };
 
-/// Regression coefficients [β0, β_M, β_F, β_R, β_V] of the six parameters in standard-normal
-/// space (SCEC BBP `RZZ2015GMPE`); the first uses M/7, ln(R/25), ln(V/750), the others M, R, V.
-const BETA: [[f64; 5]; 6] = [
-    [-2.2962, 2.9440, -0.0707, -1.3564, -0.2654],
-    [-6.1946, 0.9703, -0.7034, 0.0087, -0.0007],
-    [-5.0105, 0.6625, -0.3450, 0.0139, -0.0002],
-    [2.2525, -0.2586, -0.0808, -0.0084, 0.0000],
-    [-2.4886, 0.3440, 0.0441, 0.0026, -0.0001],
-    [-0.2583, 0.1293, -0.4772, -0.0115, 0.0004],
-];
-/// Intra-event σ_i and inter-event τ_i.
-const SIGMA: [f64; 6] = [0.5937, 0.5688, 0.4145, 0.7228, 0.9529, 0.7601];
-const TAU: [f64; 6] = [0.2738, 0.4574, 0.5114, 0.6918, 0.1286, 0.6815];
-/// Correlation of the total errors.
-const RHO: [[f64; 6]; 6] = [
-    [1.0000, -0.3555, 0.0066, -0.1545, 0.1341, -0.0078],
-    [-0.3555, 1.0000, 0.6729, -0.1303, -0.1576, -0.1958],
-    [0.0066, 0.6729, 1.0000, -0.2761, -0.1977, -0.2188],
-    [-0.1545, -0.1303, -0.2761, 1.0000, -0.2034, 0.2814],
-    [0.1341, -0.1576, -0.1977, -0.2034, 1.0000, -0.0137],
-    [-0.0078, -0.1958, -0.2188, 0.2814, -0.0137, 1.0000],
-];
-
-/// The six physical parameters of one motion.
+/// The derived source, path and duration parameters of one motion.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModelParams {
-    /// Arias intensity (s·g).
-    pub arias_sg: f64,
-    /// Significant duration D5-95 (s).
-    pub d595: f64,
-    /// Time of 45 % Arias intensity (s).
-    pub t_mid: f64,
-    /// Filter frequency at t_mid (Hz).
-    pub f_mid: f64,
-    /// Rate of change of the filter frequency (Hz/s).
-    pub f_slope: f64,
-    /// Filter damping ratio.
-    pub zeta_f: f64,
+    /// Seismic moment M0 (dyne·cm).
+    pub m0_dyne_cm: f64,
+    /// Lower corner frequency f_a of the Atkinson & Silva (2000) source (Hz).
+    pub fa_hz: f64,
+    /// Upper corner frequency f_b (Hz).
+    pub fb_hz: f64,
+    /// Weight ε of the upper corner.
+    pub eps: f64,
+    /// Brune stress parameter (bar) with the same high-frequency source level (diagnostic).
+    pub equivalent_stress_bar: f64,
+    /// Effective point-source distance R = √(R_rup² + h²) (km).
+    pub r_eff_km: f64,
+    /// Ground-motion duration T_gm = 1/f_a + 0.05 R (s).
+    pub t_gm: f64,
+    /// End of the Saragoni-Hart window after its start, t_η = 2 T_gm (s).
+    pub t_eta: f64,
 }
 
-// ------------------------------------------------------------------ special functions
-
-fn norm_cdf(x: f64) -> f64 {
-    0.5 * libm::erfc(-x / std::f64::consts::SQRT_2)
+/// Seismic moment (dyne·cm) from moment magnitude: log10 M0 = 1.5 M + 16.05 (Hanks & Kanamori
+/// 1979, as in Boore 2003 eq. 5).
+pub fn moment_dyne_cm(magnitude: f64) -> f64 {
+    10f64.powf(1.5 * magnitude + 16.05)
 }
 
-/// Inverse of a continuous increasing CDF on [lo, hi] by bisection (to ~1e-14 relative).
-fn invert(cdf: impl Fn(f64) -> f64, p: f64, mut lo: f64, mut hi: f64) -> f64 {
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if cdf(mid) < p {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-        if hi - lo <= 1e-14 * hi.abs().max(1e-300) {
-            break;
-        }
-    }
-    0.5 * (lo + hi)
+/// Brune corner frequency f0 = 4.906e6 β (Δσ/M0)^(1/3) (Hz; β km/s, Δσ bar, M0 dyne·cm;
+/// Boore 2003 eq. 4).
+pub fn brune_corner_hz(m0_dyne_cm: f64, stress_bar: f64, beta_km_s: f64) -> f64 {
+    4.906e6 * beta_km_s * (stress_bar / m0_dyne_cm).cbrt()
 }
 
-/// Continued fraction of the incomplete beta function (modified Lentz).
-fn betacf(a: f64, b: f64, x: f64) -> f64 {
-    const FPMIN: f64 = 1e-300;
-    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
-    let mut c = 1.0;
-    let mut d = 1.0 - qab * x / qap;
-    if d.abs() < FPMIN {
-        d = FPMIN;
-    }
-    d = 1.0 / d;
-    let mut h = d;
-    for m in 1..=500 {
-        let m = m as f64;
-        let m2 = 2.0 * m;
-        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        d = if d.abs() < FPMIN { FPMIN } else { d };
-        c = 1.0 + aa / c;
-        c = if c.abs() < FPMIN { FPMIN } else { c };
-        d = 1.0 / d;
-        h *= d * c;
-        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        d = if d.abs() < FPMIN { FPMIN } else { d };
-        c = 1.0 + aa / c;
-        c = if c.abs() < FPMIN { FPMIN } else { c };
-        d = 1.0 / d;
-        let del = d * c;
-        h *= del;
-        if (del - 1.0).abs() < 1e-15 {
-            break;
-        }
-    }
-    h
+/// The stress parameter (bar) for which [`brune_corner_hz`] gives `f0`.
+pub fn brune_stress_bar(m0_dyne_cm: f64, f0_hz: f64, beta_km_s: f64) -> f64 {
+    (f0_hz / (4.906e6 * beta_km_s)).powi(3) * m0_dyne_cm
 }
 
-/// Regularised incomplete beta I_x(a, b).
-fn beta_cdf(x: f64, a: f64, b: f64) -> f64 {
-    if x <= 0.0 {
-        return 0.0;
+/// Atkinson & Silva (2000) two-corner source for California: (f_a, f_b, ε) with
+/// log f_a = 2.181 − 0.496 M, log f_b = 2.41 − 0.408 M, log ε = 0.605 − 0.255 M.
+pub fn as00_corners(magnitude: f64) -> (f64, f64, f64) {
+    (
+        10f64.powf(2.181 - 0.496 * magnitude),
+        10f64.powf(2.41 - 0.408 * magnitude),
+        10f64.powf(0.605 - 0.255 * magnitude),
+    )
+}
+
+/// Source displacement-spectrum shape S(f) = (1−ε)/(1+(f/f_a)²) + ε/(1+(f/f_b)²) (S(0) = 1).
+fn source_shape(p: &ModelParams, f: f64) -> f64 {
+    (1.0 - p.eps) / (1.0 + (f / p.fa_hz).powi(2)) + p.eps / (1.0 + (f / p.fb_hz).powi(2))
+}
+
+/// Finite-fault depth term h(M) = 10^(−0.05 + 0.15 M) km of Atkinson & Silva (2000), as used by
+/// SMSIM for their model (R = √(R_rup² + h²)).
+pub fn as00_h_km(magnitude: f64) -> f64 {
+    10f64.powf(-0.05 + 0.15 * magnitude)
+}
+
+/// Geometric spreading: 1/R for R <= 40 km, (1/40)(40/R)^0.5 beyond (R km, R0 = 1 km).
+pub fn geometric_spreading(r_km: f64) -> f64 {
+    if r_km <= R_SPREAD_KM {
+        1.0 / r_km
+    } else {
+        (1.0 / R_SPREAD_KM) * (R_SPREAD_KM / r_km).sqrt()
     }
-    if x >= 1.0 {
+}
+
+/// Anelastic attenuation exp(−π f R / (Q(f) β)), Q = 180 f^0.45.
+pub fn anelastic(f: f64, r_km: f64) -> f64 {
+    if f <= 0.0 {
         return 1.0;
     }
-    let ln_bt =
-        libm::lgamma(a + b) - libm::lgamma(a) - libm::lgamma(b) + a * x.ln() + b * (1.0 - x).ln();
-    let bt = ln_bt.exp();
-    if x < (a + 1.0) / (a + b + 2.0) {
-        bt * betacf(a, b, x) / a
-    } else {
-        1.0 - bt * betacf(b, a, 1.0 - x) / b
-    }
+    (-std::f64::consts::PI * f * r_km / (Q0 * f.powf(Q_ETA) * BETA)).exp()
 }
 
-/// Regularised lower incomplete gamma P(a, x).
-fn gamma_cdf(x: f64, a: f64) -> f64 {
-    if x <= 0.0 {
+/// Site diminution exp(−π κ0 f).
+pub fn kappa_filter(f: f64) -> f64 {
+    (-std::f64::consts::PI * KAPPA0 * f).exp()
+}
+
+/// Low-cut (high-pass) Butterworth amplitude response 1/√(1 + (f_c/f)^(2n)), zero phase, as the
+/// optional low-cut filter of SMSIM (0 at f = 0).
+pub fn low_cut(f: f64) -> f64 {
+    if f <= 0.0 {
         return 0.0;
     }
-    let ln_pre = -x + a * x.ln() - libm::lgamma(a);
-    if x < a + 1.0 {
-        let (mut ap, mut sum) = (a, 1.0 / a);
-        let mut del = sum;
-        for _ in 0..10_000 {
-            ap += 1.0;
-            del *= x / ap;
-            sum += del;
-            if del.abs() < sum.abs() * 1e-16 {
-                break;
-            }
-        }
-        (sum.ln() + ln_pre).exp()
-    } else {
-        const FPMIN: f64 = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / FPMIN;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..10_000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            d = if d.abs() < FPMIN { FPMIN } else { d };
-            c = b + an / c;
-            c = if c.abs() < FPMIN { FPMIN } else { c };
-            d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-16 {
-                break;
-            }
-        }
-        1.0 - (h.ln() + ln_pre).exp()
-    }
+    1.0 / (1.0 + (LOW_CUT_HZ / f).powi(2 * LOW_CUT_ORDER)).sqrt()
 }
 
-/// Quantile of the gamma distribution of shape `a`, unit rate.
-fn gamma_ppf(p: f64, a: f64) -> f64 {
-    let mut hi = a.max(1.0);
-    while gamma_cdf(hi, a) < p {
-        hi *= 2.0;
+/// Linear interpolation of `y` against ln x, constant beyond the ends.
+fn interp_log(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    if x <= xs[0] {
+        return ys[0];
     }
-    invert(|x| gamma_cdf(x, a), p, 0.0, hi)
+    let n = xs.len();
+    if x >= xs[n - 1] {
+        return ys[n - 1];
+    }
+    let j = xs.partition_point(|v| *v <= x) - 1;
+    let w = (x / xs[j]).ln() / (xs[j + 1] / xs[j]).ln();
+    ys[j] + w * (ys[j + 1] - ys[j])
 }
 
-/// Inverse CDF of the two-sided exponential of ω'/2π on [xmin, xmax] (BBP `slpinv`): density
-/// c e^{b x} for x < 0, c e^{−a x} for x >= 0.
-fn slope_ppf(p: f64) -> f64 {
-    let (a, b, c, xmin, xmax) = (17.095_f64, 6.7729_f64, 4.8512_f64, -2.0_f64, 0.5_f64);
-    let f0 = (c / b) * (1.0 - (b * xmin).exp());
-    let x = if p < f0 {
-        (1.0 / b) * (p * b / c + (b * xmin).exp()).ln()
+/// Site amplification: Boore (2016) generic 760 m/s crust (log-log interpolation in f) times
+/// the linear site term of BSSA14, exp(c(T = 1/f) ln(V_S30/760)).
+pub fn site_amplification(f: f64, vs30: f64) -> f64 {
+    let ln_a = interp_log(&B16_F, &B16_A.map(f64::ln), f);
+    let c = if f > 0.0 {
+        interp_log(&BSSA14_T, &BSSA14_C, 1.0 / f)
     } else {
-        (-1.0 / a) * ((f0 - p) * (a / c) + 1.0).ln()
+        BSSA14_C[BSSA14_C.len() - 1]
     };
-    if x.is_finite() {
-        x.clamp(xmin, xmax)
-    } else {
-        xmax
+    (ln_a + c * (vs30 / VS30_REF).ln()).exp()
+}
+
+/// Source, path and duration parameters of a scenario.
+pub fn model_params(s: &Scenario) -> ModelParams {
+    let m0 = moment_dyne_cm(s.magnitude);
+    let (fa, fb, eps) = as00_corners(s.magnitude);
+    // Same high-frequency level M0 f0² as M0 [(1−ε) f_a² + ε f_b²].
+    let f_eq = ((1.0 - eps) * fa * fa + eps * fb * fb).sqrt();
+    let r = (s.r_rup.powi(2) + as00_h_km(s.magnitude).powi(2)).sqrt();
+    let t_gm = 1.0 / fa + PATH_DURATION_PER_KM * r;
+    ModelParams {
+        m0_dyne_cm: m0,
+        fa_hz: fa,
+        fb_hz: fb,
+        eps,
+        equivalent_stress_bar: brune_stress_bar(m0, f_eq, BETA),
+        r_eff_km: r,
+        t_gm,
+        t_eta: WINDOW_F_TGM * t_gm,
     }
+}
+
+/// Target Fourier amplitude spectrum of acceleration (m/s) at f (Hz) (Boore 2003 eqs. 2-3):
+/// A(f) = C M0 S(f) G(R) exp(−πfR/(Qβ)) A_site(f) exp(−πκ0 f) (2πf)²,
+/// C = R_Θφ V F / (4π ρ β³ R0) in cgs units.
+pub fn target_fas(s: &Scenario, p: &ModelParams, f: f64) -> f64 {
+    let beta_cm = BETA * 1e5;
+    let c = RADIATION * PARTITION * FREE_SURFACE
+        / (4.0 * std::f64::consts::PI * RHO * beta_cm.powi(3) * 1e5);
+    let w = 2.0 * std::f64::consts::PI * f;
+    let cm_per_s = c
+        * p.m0_dyne_cm
+        * source_shape(p, f)
+        * geometric_spreading(p.r_eff_km)
+        * anelastic(f, p.r_eff_km)
+        * site_amplification(f, s.vs30)
+        * kappa_filter(f)
+        * w
+        * w;
+    cm_per_s * 0.01
+}
+
+/// Saragoni-Hart window w(t) = a (t/t_η)^b exp(−c t/t_η) with the peak 1 at t = ε t_η and
+/// w(t_η) = η (Boore 2003 eq. 27); 0 outside [0, t_η].
+pub fn saragoni_hart(t: f64, t_eta: f64) -> f64 {
+    if t <= 0.0 || t > t_eta {
+        return 0.0;
+    }
+    let (eps, eta) = (WINDOW_EPS, WINDOW_ETA);
+    let b = -eps * eta.ln() / (1.0 + eps * (eps.ln() - 1.0));
+    let c = b / eps;
+    let a = (std::f64::consts::E / eps).powf(b);
+    let x = t / t_eta;
+    a * x.powf(b) * (-c * x).exp()
 }
 
 // ------------------------------------------------------------------ random numbers
@@ -331,187 +324,87 @@ impl Normal {
     }
 }
 
-/// Lower Cholesky factor of the total-error covariance.
-fn cholesky_total() -> [[f64; 6]; 6] {
-    let sd: [f64; 6] = std::array::from_fn(|i| (SIGMA[i].powi(2) + TAU[i].powi(2)).sqrt());
-    let cov: [[f64; 6]; 6] =
-        std::array::from_fn(|i| std::array::from_fn(|j| sd[i] * sd[j] * RHO[i][j]));
-    let mut l = [[0.0; 6]; 6];
-    for i in 0..6 {
-        for j in 0..=i {
-            let s: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
-            if i == j {
-                l[i][j] = (cov[i][i] - s).sqrt();
-            } else {
-                l[i][j] = (cov[i][j] - s) / l[j][j];
-            }
-        }
-    }
-    l
+// ------------------------------------------------------------------ synthesis
+
+/// Number of samples of a motion with window length `t_eta`: pads before and after, rounded up
+/// to a multiple of 1024 (fast FFT sizes; the rounding adds quiet time at the end).
+fn record_len(t_eta: f64) -> usize {
+    let n = ((PAD_BEFORE + t_eta + PAD_AFTER) / DT).ceil() as usize;
+    n.div_ceil(1024) * 1024
 }
 
-// ------------------------------------------------------------------ model
-
-/// Mean of the six parameters in standard-normal space for a scenario.
-pub fn mean_nu(s: &Scenario) -> [f64; 6] {
-    let f = if s.reverse { 1.0 } else { 0.0 };
-    let mut nu = [0.0; 6];
-    let b = &BETA[0];
-    nu[0] = b[0]
-        + b[1] * (s.magnitude / 7.0)
-        + b[2] * f
-        + b[3] * (s.r_rup / 25.0).ln()
-        + b[4] * (s.vs30 / 750.0).ln();
-    for (i, b) in BETA.iter().enumerate().skip(1) {
-        nu[i] = b[0] + b[1] * s.magnitude + b[2] * f + b[3] * s.r_rup + b[4] * s.vs30;
-    }
-    nu
-}
-
-/// Physical parameters from standard-normal values ν (the marginal transforms).
-pub fn params_from_nu(nu: &[f64; 6]) -> ModelParams {
-    let p: [f64; 6] = std::array::from_fn(|i| norm_cdf(nu[i]).clamp(1e-12, 1.0 - 1e-12));
-    ModelParams {
-        arias_sg: (-4.8255 + 1.4318 * nu[0]).exp(),
-        d595: 5.0 + 40.0 * invert(|x| beta_cdf(x, 1.1314, 2.4474), p[1], 0.0, 1.0),
-        t_mid: 0.5 + 39.5 * invert(|x| beta_cdf(x, 1.5792, 3.6405), p[2], 0.0, 1.0),
-        f_mid: 1.4330 * gamma_ppf(p[3], 4.0982),
-        f_slope: slope_ppf(p[4]),
-        zeta_f: 0.02 + 0.98 * invert(|x| beta_cdf(x, 1.4250, 5.7208), p[5], 0.0, 1.0),
-    }
-}
-
-/// Gamma modulating function (α1, α2, α3) and record length (s) for the parameters.
-fn modulating(p: &ModelParams) -> (f64, f64, f64, f64) {
-    // Shape k of the gamma density of q²: (Q95 − Q05)/Q45 = D/t_mid, decreasing in k.
-    let ratio = p.d595 / p.t_mid;
-    let r_of = |k: f64| (gamma_ppf(0.95, k) - gamma_ppf(0.05, k)) / gamma_ppf(0.45, k);
-    let (mut lo, mut hi) = (1e-3_f64.ln(), 1e4_f64.ln());
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if r_of(mid.exp()) > ratio {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let k = (0.5 * (lo + hi)).exp();
-    let rate = gamma_ppf(0.45, k) / p.t_mid;
-    let alpha2 = 0.5 * (k + 1.0);
-    let alpha3 = 0.5 * rate;
-    // I_a = π/(2g) α1² Γ(k)/rate^k  (I_a in m/s = arias_sg · g).
-    let ia = p.arias_sg * G;
-    let ln_a1 =
-        0.5 * ((2.0 * G * ia / std::f64::consts::PI).ln() + k * rate.ln() - libm::lgamma(k));
-    // End of the strong motion: 99.95 % of the Arias build-up and the envelope q(t) below 1 %
-    // of its peak (the gamma tail is long when α3 is small), capped at 200 s.
-    let ln_q = |t: f64| (alpha2 - 1.0) * t.ln() - alpha3 * t;
-    let t_peak = if alpha2 > 1.0 {
-        (alpha2 - 1.0) / alpha3
-    } else {
-        0.0
-    };
-    let ln_q_max = if t_peak > 0.0 {
-        ln_q(t_peak)
-    } else {
-        f64::NEG_INFINITY
-    };
-    let mut t_end = (gamma_ppf(0.9995, k) / rate).max(t_peak);
-    if ln_q_max.is_finite() {
-        while t_end < 200.0 && ln_q(t_end) - ln_q_max > 0.01_f64.ln() {
-            t_end += 0.1;
-        }
-    }
-    (ln_a1.exp(), alpha2, alpha3, t_end.min(200.0))
-}
-
-/// One motion of the model for given parameters, with white noise from `normal`.
-fn simulate(p: &ModelParams, normal: &mut Normal) -> Vec<f64> {
-    let (a1, a2, a3, t_end) = modulating(p);
-    // 10 s of quiet after the end of the strong motion lets the high-pass filter come to rest
-    // (its state decays as (1 + ω_c t) e^{−ω_c t}: 5e-5 after 10 s).
-    let n = ((t_end + 10.0) / DT).ceil() as usize + 1;
-    let zeta = p.zeta_f.min(0.9);
-    let sq = (1.0 - zeta * zeta).sqrt();
-    let mut num = vec![0.0; n];
-    let mut den = vec![0.0; n];
-    for i in 0..n {
-        let w = normal.sample();
-        let ti = i as f64 * DT;
-        let f = (p.f_mid + p.f_slope * (ti - p.t_mid)).max(0.3);
-        let om = 2.0 * std::f64::consts::PI * f;
-        let wd = om * sq;
-        // h(τ) = (ω/√(1−ζ²)) e^{−ζωτ} sin(ω_d τ) by a rotation z_{m+1} = z_m e^{(−ζω + iω_d)dt}.
-        let decay = (-zeta * om * DT).exp();
-        let (sn, cs) = (wd * DT).sin_cos();
-        let (rot_re, rot_im) = (decay * cs, decay * sn);
-        let amp = om / sq;
-        // Truncate where e^{−ζωτ} < 1e-4.
-        let len = ((9.21 / (zeta * om)) / DT).ceil() as usize;
-        let (mut zr, mut zi) = (1.0_f64, 0.0_f64);
-        for k in i..n.min(i + len + 1) {
-            let h = amp * zi;
-            num[k] += h * w;
-            den[k] += h * h;
-            let nr = zr * rot_re - zi * rot_im;
-            zi = zr * rot_im + zi * rot_re;
-            zr = nr;
-        }
-    }
-    let x: Vec<f64> = (0..n)
+/// One realisation of the stochastic method (Boore 2003 §"Time-domain simulations"): windowed
+/// Gaussian white noise → FFT → normalised to unit mean-square amplitude → times the target
+/// spectrum → inverse FFT; zero at f = 0 and half-cosine end tapers of [`END_TAPER`].
+fn simulate(s: &Scenario, p: &ModelParams, normal: &mut Normal) -> Vec<f64> {
+    let n = record_len(p.t_eta);
+    let mut x: Vec<f64> = (0..n)
         .map(|k| {
-            let t = k as f64 * DT;
-            let q = if t > 0.0 {
-                a1 * t.powf(a2 - 1.0) * (-a3 * t).exp()
-            } else {
-                0.0
-            };
-            if den[k] > 0.0 {
-                q * num[k] / den[k].sqrt()
-            } else {
-                0.0
-            }
+            let w = normal.sample();
+            w * saragoni_hart(k as f64 * DT - PAD_BEFORE, p.t_eta)
         })
         .collect();
-    high_pass(&x)
-}
-
-/// Critically damped high-pass filter: returns ü of ü + 2ω_c u̇ + ω_c² u = x.
-fn high_pass(x: &[f64]) -> Vec<f64> {
-    let wc = 2.0 * std::f64::consts::PI * HIGH_PASS_HZ;
-    // The Nigam-Jennings recursion needs ξ < 1; ξ = 1 − 1e-6 differs from critical damping by
-    // far less than the model's own uncertainty. It solves u'' + ... = −a, so pass −x.
-    let zeta = 1.0 - 1e-6;
-    let neg: Vec<f64> = x.iter().map(|v| -v).collect();
-    let (u, du) = sdof_response(&neg, DT, wc, zeta);
-    x.iter()
-        .zip(u.iter().zip(&du))
-        .map(|(xi, (ui, vi))| xi - 2.0 * zeta * wc * vi - wc * wc * ui)
-        .collect()
-}
-
-/// Parameters of motion `i` (0-based) of the suite, from its own seed.
-pub fn suite_params(i: usize) -> (ModelParams, [f64; 6]) {
-    let mut normal = Normal::new(SEED_BASE + i as u64);
-    suite_params_from(i, &mut normal)
-}
-
-fn suite_params_from(i: usize, normal: &mut Normal) -> (ModelParams, [f64; 6]) {
-    let mut nu = mean_nu(&SCENARIOS[i]);
-    let l = cholesky_total();
-    let z: [f64; 6] = std::array::from_fn(|_| normal.sample());
-    for (r, row) in l.iter().enumerate() {
-        nu[r] += (0..=r).map(|c| row[c] * z[c]).sum::<f64>();
+    let mut planner = RealFftPlanner::<f64>::new();
+    let fwd = planner.plan_fft_forward(n);
+    let inv = planner.plan_fft_inverse(n);
+    let mut spec = fwd.make_output_vec();
+    fwd.process(&mut x, &mut spec).expect("FFT sizes match");
+    // Mean square amplitude over the one-sided spectrum (Boore 2003 eq. 28 normalisation).
+    let ms = spec.iter().map(|z| z.norm_sqr()).sum::<f64>() / spec.len() as f64;
+    let norm = 1.0 / ms.sqrt();
+    let df = 1.0 / (n as f64 * DT);
+    for (k, z) in spec.iter_mut().enumerate() {
+        let f = k as f64 * df;
+        *z *= if k == 0 {
+            0.0
+        } else {
+            norm * target_fas(s, p, f) * low_cut(f)
+        };
     }
-    (params_from_nu(&nu), nu)
+    // The Nyquist bin of a real signal must be real.
+    if let Some(last) = spec.last_mut() {
+        *last = Complex::new(last.re, 0.0);
+    }
+    let mut acc = inv.make_output_vec();
+    inv.process(&mut spec, &mut acc).expect("FFT sizes match");
+    // X(f) = Δt · DFT(x), and the inverse DFT is unnormalised: x = IDFT(X)/(N Δt).
+    let scale = 1.0 / (n as f64 * DT);
+    let nt = (END_TAPER / DT).round() as usize;
+    for (k, a) in acc.iter_mut().enumerate() {
+        let edge = k.min(n - 1 - k);
+        let taper = if edge < nt {
+            0.5 * (1.0 - (std::f64::consts::PI * edge as f64 / nt as f64).cos())
+        } else {
+            1.0
+        };
+        *a *= scale * taper;
+    }
+    // The tapers cut the tails of the zero-phase filter and leave a small residual velocity
+    // Δv = Δt Σ a (the untapered signal has none): remove it with a Hann pulse of unit area
+    // over the quiet second half of the post-window pad.
+    let dv: f64 = acc.iter().sum::<f64>() * DT;
+    let end = n - nt;
+    let len = ((0.5 * PAD_AFTER) / DT).round() as usize;
+    let start = end - len;
+    let area = 0.5 * len as f64 * DT;
+    for k in start..end {
+        let h = 0.5 * (1.0 - (2.0 * std::f64::consts::PI * (k - start) as f64 / len as f64).cos());
+        acc[k] -= dv * h / area;
+    }
+    acc
+}
+
+/// Parameters of motion `i` (0-based) of the suite.
+pub fn suite_params(i: usize) -> ModelParams {
+    model_params(&SCENARIOS[i])
 }
 
 /// Motion `i` (0..22) of the built-in suite.
 pub fn suite_motion(i: usize) -> Record {
-    let mut normal = Normal::new(SEED_BASE + i as u64);
-    let (p, _) = suite_params_from(i, &mut normal);
-    let acc = simulate(&p, &mut normal);
     let s = SCENARIOS[i];
+    let p = model_params(&s);
+    let mut normal = Normal::new(SEED_BASE + i as u64);
+    let acc = simulate(&s, &p, &mut normal);
     Record {
         name: format!("SYN{:02}", i + 1),
         dt: DT,
@@ -522,7 +415,7 @@ pub fn suite_motion(i: usize) -> Record {
             unit: None,
             component: Some("H".into()),
             event: Some(format!(
-                "Rezaeian & Der Kiureghian (2010) scenario M {}, R_rup {} km, Vs30 {} m/s, {}",
+                "Boore (2003) stochastic method, Atkinson & Silva (2000) model: M {}, R_rup {} km, Vs30 {} m/s, {}",
                 s.magnitude,
                 s.r_rup,
                 s.vs30,
@@ -532,15 +425,14 @@ pub fn suite_motion(i: usize) -> Record {
             magnitude: Some(s.magnitude),
             number: Some(format!("{}", i + 1)),
             notes: vec![format!(
-                "seed {:#x}; Ia {:.4} s.g, D5-95 {:.2} s, tmid {:.2} s, fmid {:.3} Hz, f' {:.4} Hz/s, zeta_f {:.3}; high-pass {} Hz",
+                "seed {:#x}; fa {:.4} Hz, fb {:.4} Hz, eps {:.4}, equivalent Brune stress {:.0} bar, R {:.1} km, Tgm {:.2} s",
                 SEED_BASE + i as u64,
-                p.arias_sg,
-                p.d595,
-                p.t_mid,
-                p.f_mid,
-                p.f_slope,
-                p.zeta_f,
-                HIGH_PASS_HZ
+                p.fa_hz,
+                p.fb_hz,
+                p.eps,
+                p.equivalent_stress_bar,
+                p.r_eff_km,
+                p.t_gm
             )],
         },
     }
@@ -556,61 +448,139 @@ mod tests {
     use super::*;
 
     #[test]
-    fn special_functions_against_known_values() {
-        assert!((norm_cdf(1.959963984540054) - 0.975).abs() < 1e-12);
-        // I_0.5(2, 3) = 11/16.
-        assert!((beta_cdf(0.5, 2.0, 3.0) - 11.0 / 16.0).abs() < 1e-12);
-        // P(1, x) = 1 − e^{−x}; P(3, 2) = 1 − 5 e^{−2}.
-        assert!((gamma_cdf(0.7, 1.0) - (1.0 - (-0.7f64).exp())).abs() < 1e-13);
-        assert!((gamma_cdf(2.0, 3.0) - (1.0 - 5.0 * (-2.0f64).exp())).abs() < 1e-13);
-        assert!((gamma_cdf(9.0, 3.0) - (1.0 - 50.5 * (-9.0f64).exp())).abs() < 1e-13);
-        assert!((gamma_ppf(1.0 - (-0.7f64).exp(), 1.0) - 0.7).abs() < 1e-10);
-        // The slope distribution integrates to 1 over its support.
-        assert!((slope_ppf(1e-12) + 2.0).abs() < 1e-3);
-        assert!(slope_ppf(0.999_999) <= 0.5);
+    fn moment_from_magnitude_is_hanks_kanamori() {
+        // In SI, M0 = 10^(1.5 M + 9.05) N·m; 1 N·m = 1e7 dyne·cm.
+        for m in [5.0, 6.5, 7.6] {
+            let si = 10f64.powf(1.5 * m + 9.05) * 1e7;
+            assert!((moment_dyne_cm(m) / si - 1.0).abs() < 1e-12);
+        }
+        assert!((moment_dyne_cm(7.0) / 3.548_133_892e26 - 1.0).abs() < 1e-9);
     }
 
     #[test]
-    fn modulating_function_reproduces_duration_tmid_and_arias() {
-        let p = ModelParams {
-            arias_sg: 0.05,
-            d595: 18.0,
-            t_mid: 9.0,
-            f_mid: 5.0,
-            f_slope: -0.1,
-            zeta_f: 0.3,
-        };
-        let (a1, a2, a3, t_end) = modulating(&p);
-        let dt = 0.001;
-        let q2: Vec<f64> = (0..(2.0 * t_end / dt) as usize)
-            .map(|k| {
-                let t = k as f64 * dt;
-                (a1 * t.powf(a2 - 1.0) * (-a3 * t).exp()).powi(2)
-            })
-            .collect();
-        let ia = std::f64::consts::PI / (2.0 * G) * q2.iter().sum::<f64>() * dt;
-        assert!((ia / G - 0.05).abs() / 0.05 < 1e-3, "{}", ia / G);
-        let t = crate::spectra::arias_times(
-            &q2.iter().map(|v| v.sqrt()).collect::<Vec<_>>(),
-            dt,
-            &[0.05, 0.45, 0.95],
+    fn brune_corner_frequency_at_m7_and_70_bar() {
+        // Brune (1970) in SI: f0 = 0.4906 β (Δσ/M0)^(1/3), β in m/s, Δσ in Pa, M0 in N·m.
+        let m0_si = 10f64.powf(1.5 * 7.0 + 9.05);
+        let f0_si = 0.4906 * 3500.0 * (70.0e5 / m0_si).cbrt();
+        let f0 = brune_corner_hz(moment_dyne_cm(7.0), 70.0, 3.5);
+        assert!((f0 / f0_si - 1.0).abs() < 1e-12, "{f0} vs {f0_si}");
+        assert!((f0 - 0.0999).abs() < 5e-4, "{f0}");
+        // and back
+        assert!((brune_stress_bar(moment_dyne_cm(7.0), f0, 3.5) - 70.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn atkinson_silva_corners_and_equivalent_stress() {
+        let (fa, fb, eps) = as00_corners(7.0);
+        assert!((fa - 0.051_17).abs() < 1e-4, "{fa}");
+        assert!((fb - 0.3581).abs() < 1e-3, "{fb}");
+        assert!((eps - 0.066_07).abs() < 1e-4, "{eps}");
+        for s in SCENARIOS {
+            let p = model_params(&s);
+            assert!(p.fa_hz < p.fb_hz && p.eps < 1.0);
+            // The high-frequency level of the two-corner source is a Brune source of a few
+            // tens to ~100 bar (Atkinson & Silva 2000 discuss ~80-100 bar equivalents).
+            assert!(
+                (20.0..200.0).contains(&p.equivalent_stress_bar),
+                "{}",
+                p.equivalent_stress_bar
+            );
+        }
+    }
+
+    #[test]
+    fn kappa_spreading_attenuation_and_site() {
+        assert!(
+            (kappa_filter(1.0 / (std::f64::consts::PI * KAPPA0)) - (-1.0f64).exp()).abs() < 1e-15
         );
-        assert!((t[1] - 9.0).abs() < 0.01, "{t:?}");
-        assert!((t[2] - t[0] - 18.0).abs() < 0.01, "{t:?}");
+        assert!((kappa_filter(10.0) - 0.284_609_5).abs() < 1e-6);
+        assert_eq!(kappa_filter(0.0), 1.0);
+        // Spreading continuous at 40 km and R^-0.5 beyond.
+        assert!((geometric_spreading(40.0) - 0.025).abs() < 1e-15);
+        assert!((geometric_spreading(160.0) / geometric_spreading(40.0) - 0.5).abs() < 1e-12);
+        // Q: at f = 1 Hz, R = 63 km: exp(−π·63/(180·3.5)) = exp(−π/10).
+        assert!((anelastic(1.0, 63.0) - (-std::f64::consts::PI / 10.0).exp()).abs() < 1e-12);
+        // Site: at 760 m/s the Boore (2016) table itself; at 380 m/s and T = 1 s the BSSA14 factor
+        // 0.5^−1.05.
+        assert!((site_amplification(0.894, 760.0) - 1.51).abs() < 1e-12);
+        let ratio = site_amplification(1.0, 380.0) / site_amplification(1.0, 760.0);
+        assert!((ratio - 0.5f64.powf(-1.05)).abs() < 1e-12, "{ratio}");
     }
 
     #[test]
-    fn high_pass_removes_residual_velocity_and_displacement() {
-        // A one-sided pulse (a pure velocity step) becomes a motion that ends at rest.
-        let mut x = vec![0.0; 4000];
-        x[100..300].iter_mut().for_each(|v| *v = 1.0);
-        let y = high_pass(&x);
-        let v = crate::spectra::integrate(&y, DT);
-        let d = crate::spectra::integrate(&v, DT);
-        let vx = crate::spectra::integrate(&x, DT);
-        assert!((vx.last().unwrap() - 2.0).abs() < 1e-9);
-        assert!(v.last().unwrap().abs() < 1e-4 * crate::spectra::peak_abs(&v));
-        assert!(d.last().unwrap().abs() < 1e-3 * crate::spectra::peak_abs(&d));
+    fn saragoni_hart_window_peaks_at_eps_and_ends_at_eta() {
+        let te = 30.0;
+        assert!((saragoni_hart(WINDOW_EPS * te, te) - 1.0).abs() < 1e-12);
+        assert!((saragoni_hart(te, te) - WINDOW_ETA).abs() < 1e-12);
+        let peak = (1..3000)
+            .map(|k| saragoni_hart(k as f64 * 0.01, te))
+            .fold(0.0, f64::max);
+        assert!(peak <= 1.0 + 1e-12);
+        assert_eq!(saragoni_hart(0.0, te), 0.0);
+        assert_eq!(saragoni_hart(te + 0.01, te), 0.0);
+    }
+
+    #[test]
+    fn mean_fourier_spectrum_of_many_realisations_matches_the_target() {
+        // Random vibration: E|X(f)|² = A(f)² for the normalised windowed noise. 200 realisations
+        // of scenario 1, |X|² averaged over them and over octave bands from 0.2 Hz.
+        let s = SCENARIOS[0];
+        let p = model_params(&s);
+        let n = record_len(p.t_eta);
+        let mut planner = RealFftPlanner::<f64>::new();
+        let fwd = planner.plan_fft_forward(n);
+        let nsim = 200;
+        let mut mean = vec![0.0; n / 2 + 1];
+        for j in 0..nsim {
+            let mut acc = simulate(&s, &p, &mut Normal::new(0xABCD_0000 + j));
+            let mut spec = fwd.make_output_vec();
+            fwd.process(&mut acc, &mut spec).unwrap();
+            for (m, z) in mean.iter_mut().zip(&spec) {
+                *m += z.norm_sqr() * DT * DT / nsim as f64;
+            }
+        }
+        let df = 1.0 / (n as f64 * DT);
+        let mut f_lo = 0.2;
+        while f_lo * 2.0 <= 30.0 {
+            let f_hi = f_lo * 2.0;
+            let (k0, k1) = ((f_lo / df).ceil() as usize, (f_hi / df).floor() as usize);
+            let sim: f64 = mean[k0..=k1].iter().sum();
+            let target: f64 = (k0..=k1)
+                .map(|k| (target_fas(&s, &p, k as f64 * df) * low_cut(k as f64 * df)).powi(2))
+                .sum();
+            let r = (sim / target).sqrt();
+            eprintln!("{f_lo:.2}-{f_hi:.2} Hz: {r:.4}");
+            assert!((r - 1.0).abs() < 0.05, "{f_lo:.2}-{f_hi:.2} Hz: {r}");
+            f_lo = f_hi;
+        }
+    }
+
+    #[test]
+    fn motions_end_at_rest() {
+        // Zero spectrum at f = 0: no residual velocity; the residual displacement of the
+        // omega-squared spectrum stays small against the peak.
+        for i in 0..22 {
+            let r = suite_motion(i);
+            let v = crate::spectra::integrate(&r.acc, DT);
+            let d = crate::spectra::integrate(&v, DT);
+            let pv = crate::spectra::peak_abs(&v);
+            let pd = crate::spectra::peak_abs(&d);
+            eprintln!(
+                "{i}: v_end/PGV {:.2e} d_end/PGD {:.2e}",
+                v.last().unwrap() / pv,
+                d.last().unwrap() / pd
+            );
+            assert!(
+                v.last().unwrap().abs() < 1e-2 * pv,
+                "{i}: v_end {}",
+                v.last().unwrap()
+            );
+            assert!(
+                d.last().unwrap().abs() < 0.3 * pd,
+                "{i}: d_end {}",
+                d.last().unwrap()
+            );
+        }
     }
 
     #[test]
@@ -618,7 +588,7 @@ mod tests {
         let a = suite_motion(3);
         let b = suite_motion(3);
         assert_eq!(a.acc, b.acc);
-        assert_ne!(suite_motion(4).acc[..100], a.acc[..100]);
+        assert_ne!(suite_motion(4).acc[1000..1100], a.acc[1000..1100]);
         // Same bytes from another thread (no thread-dependent state).
         let c = std::thread::spawn(|| suite_motion(3)).join().unwrap();
         assert_eq!(
