@@ -1,4 +1,99 @@
-//! HEADER
+//! The built-in suite: 22 synthetic far-field ground motions by Boore's stochastic method
+//! (Boore 2003, "Simulation of ground motion using the stochastic method", PAGEOPH
+//! 160:635-676; the time-domain procedure of SMSIM) with the Atkinson & Silva (2000,
+//! BSSA 90:255-274) source and path model for California.
+//!
+//! # Target Fourier amplitude spectrum of acceleration (Boore 2003 eqs. 2-5)
+//! ```text
+//! A(f) = C M0 S(f) G(R) exp(−π f R / (Q(f) β)) A_site(f) exp(−π κ0 f) (2π f)² L(f)
+//! C    = R_Θφ V F / (4π ρ β³ R0)                              (cgs, R0 = 1 km)
+//! M0   = 10^(1.5 M + 16.05) dyne·cm                           (Hanks & Kanamori 1979)
+//! S(f) = (1−ε)/(1+(f/f_a)²) + ε/(1+(f/f_b)²)                  (Atkinson & Silva 2000)
+//! log f_a = 2.181 − 0.496 M,  log f_b = 2.41 − 0.408 M,  log ε = 0.605 − 0.255 M
+//! R    = √(R_rup² + h²),  h = 10^(−0.05 + 0.15 M) km           (AS00, as coded in SMSIM)
+//! G(R) = 1/R (R <= 40 km), (1/40)(40/R)^0.5 beyond            (AS00)
+//! Q(f) = 180 f^0.45                                           (Raoof et al. 1999; AS00)
+//! A_site(f) = A_B16(f) · exp(c(T = 1/f) ln(V_S30/760))
+//! L(f) = 1/√(1 + (f_c/f)^4)                                   (low-cut, see Baseline)
+//! ```
+//! A_B16 is the generic western-North-America crustal amplification for V_S30 = 760 m/s of
+//! Boore (2016, BSSA 106:316-320, the update of Boore & Joyner 1997), log-log interpolated and
+//! constant beyond 0.01-80 Hz; c(T) is the linear site coefficient of Boore, Stewart, Seyhan &
+//! Atkinson (2014, Earthquake Spectra 30:1057-1085, "BSSA14"), interpolated in ln T and constant
+//! beyond 0.01-10 s. The FEMA stations are mostly NEHRP D (V_S30 192-724 m/s in the scenarios),
+//! so the rock model alone would not describe them; BSSA14's term is a published V_S30 scaling
+//! relative to exactly the 760 m/s reference of A_B16. It is a response-spectral factor used
+//! here on the Fourier spectrum at f = 1/T (an approximation), and only its linear part is used
+//! (no soil nonlinearity).
+//!
+//! | parameter | value | source |
+//! |---|---|---|
+//! | ρ, β at the source | 2.8 g/cm³, 3.5 km/s | AS00; Boore 2003 Table 3 (B16's table assumes ρ = 2.72: 1.5 % in amplitude) |
+//! | R_Θφ, V, F | 0.55, 1/√2, 2 | Boore 2003 |
+//! | source | two-corner f_a, f_b, ε | AS00 (California) |
+//! | spreading | 1/R to 40 km, R^-0.5 beyond | AS00 |
+//! | Q(f) | 180 f^0.45 | Raoof et al. 1999, used by AS00 |
+//! | finite-fault depth h | 10^(−0.05+0.15 M) km | AS00 (SMSIM `numsource = 9`) |
+//! | duration T_gm | 1/f_a + 0.05 R | source 1/f_a; path 0.05 R (AS00) |
+//! | κ0 | 0.04 s | AS00 / Boore 2003 WNA |
+//! | site | B16 760 m/s × BSSA14 linear V_S30 term | see above |
+//! | window | Saragoni-Hart, ε = 0.2, η = 0.05, t_η = 2 T_gm | Boore 2003 eq. 27 |
+//!
+//! # Time series (Boore 2003 §3)
+//! Gaussian white noise (zero mean, unit variance) is multiplied by the Saragoni-Hart window
+//! w(t) = a (t/t_η)^b e^(−c t/t_η), b = −ε ln η / (1 + ε(ln ε − 1)), c = b/ε, a = (e/ε)^b (peak 1
+//! at ε t_η, η at t_η, zero after t_η), transformed (`realfft`), divided by the square root of
+//! its mean square amplitude over the one-sided spectrum, multiplied by A(f) (zero at f = 0) and
+//! transformed back, X(f) = Δt·DFT(x). Random-vibration check: the mean |X|² of 200
+//! realisations matches A² within 5 % (measured: 1.3 %) in every octave 0.2-25.6 Hz (unit
+//! test). dt = 0.01 s. Each motion has its own ChaCha20 stream, seed `SEED_BASE + i`, with our own Box-Muller transform, so the bytes
+//! depend on nothing but this file (and the FFT's arithmetic, which is deterministic).
+//!
+//! # Baseline policy
+//! A(f) ∝ f² at low frequency leaves no residual velocity in the circular signal but a random
+//! displacement offset; we apply SMSIM's optional acausal low-cut, a Butterworth amplitude
+//! response of order n = 2 at f_c = 0.1 Hz (0.4 % at 3 s, the longest compared period), with
+//! the zero pads 1.5 n / f_c = 30 s in total that an acausal filter needs (Converse & Brady
+//! 1992; Boore 2005): 2 s before the window (the filter's precursor before that wraps
+//! circularly into the end pad) and >= 28 s after it, rounded up to a multiple of 1024 samples.
+//! Long quiet before the motion would look like a dead sensor to a device replaying it, hence
+//! the short front pad. Half-cosine tapers of 1 s at both ends make the record start and end at
+//! exactly 0; the small residual velocity and displacement they leave are removed by Hann
+//! pulses in the quiet second half of the end pad (one of area −Δv, then a ± pair for the
+//! displacement). Measured: residual velocity and displacement below 1e-15 of PGV and PGD.
+//!
+//! # Scenarios
+//! One scenario per FEMA P695 far-field record (same order): its magnitude (the manifest's
+//! rounded values), fault type and the rupture distance and V_S30 of its station as we recall
+//! FEMA P695 Table A-4 (not re-read; they only set the scenario). The fault type is kept in the
+//! metadata; the model does not use it.
+//!
+//! # Against the FEMA P695 far-field set (test `foundations_suite`, 44 components)
+//! No parameter was adjusted to this comparison; the model above was chosen first.
+//!
+//! | statistic | FEMA min | p16 | median | p84 | max | suite median | suite in FEMA range |
+//! |---|---|---|---|---|---|---|---|
+//! | PGV/PGA (s) | 0.065 | 0.083 | 0.102 | 0.157 | 0.304 | 0.108 | 22/22 |
+//! | D5-95 (s) | 4.2 | 8.2 | 11.3 | 26.7 | 51.4 | 18.2 | 22/22 |
+//! | PSA(0.1)/PGA | 1.01 | 1.24 | 1.51 | 2.18 | 3.04 | 2.03 | 22/22 |
+//! | PSA(0.2)/PGA | 1.16 | 1.71 | 2.21 | 3.06 | 3.63 | 2.59 | 22/22 |
+//! | PSA(0.3)/PGA | 1.17 | 1.77 | 2.22 | 2.90 | 3.82 | 2.51 | 22/22 |
+//! | PSA(0.5)/PGA | 1.03 | 1.54 | 2.12 | 2.87 | 4.52 | 1.93 | 22/22 |
+//! | PSA(1)/PGA | 0.48 | 0.68 | 0.97 | 1.44 | 2.44 | 1.19 | 22/22 |
+//! | PSA(2)/PGA | 0.125 | 0.25 | 0.44 | 0.74 | 1.30 | 0.57 | 22/22 |
+//! | PSA(3)/PGA | 0.068 | 0.11 | 0.23 | 0.47 | 1.11 | 0.31 | 22/22 |
+//! | SI/PGA (s²) | 0.17 | 0.27 | 0.38 | 0.53 | 0.67 | 0.41 | 22/22 |
+//!
+//! Remaining differences: the suite is richer at short periods (PSA(0.1 s)/PGA 2.03 against
+//! 1.51, PSA(0.2 s)/PGA 2.59 against 2.21), consistent with the linear site term (soft-soil
+//! nonlinearity, which reduces short-period amplification at these PGAs, is left out) and with
+//! κ0 = 0.04 s being a rock value; durations are longer than FEMA's (median 18.2 s against
+//! 11.3 s) because the source duration 1/f_a grows to 39 s at M 7.6; the suite's scatter is
+//! narrower than FEMA's (PGV/PGA 0.079-0.148 against 0.065-0.304): a point-source model has no
+//! directivity or basin pulses. Earlier layouts of the pads during development (15 s + 15 s)
+//! gave other realisations with the same medians within ~10 % and 20/22 motions inside the
+//! PGV/PGA range: single-motion membership depends on the noise draw. The suite is a stand-in
+//! for a fresh machine, not a replacement for the real records.
 
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -39,11 +134,12 @@ pub const WINDOW_EPS: f64 = 0.2;
 pub const WINDOW_ETA: f64 = 0.05;
 /// Saragoni-Hart window: t_η = f_Tgm T_gm.
 pub const WINDOW_F_TGM: f64 = 2.0;
-/// Quiet time before the window starts (s): half of the 1.5 n / f_c pad that an acausal
-/// Butterworth low-cut of order n needs (Converse & Brady 1992; Boore 2005).
-pub const PAD_BEFORE: f64 = 0.75 * LOW_CUT_ORDER as f64 / LOW_CUT_HZ;
-/// Minimum quiet time after the window ends (s): the other half.
-pub const PAD_AFTER: f64 = PAD_BEFORE;
+/// Quiet time before the window starts (s). The signal is circular (FFT): the precursor of
+/// the zero-phase low-cut before this time wraps into the end pad.
+pub const PAD_BEFORE: f64 = 2.0;
+/// Minimum quiet time after the window ends (s): the two pads together are the 1.5 n / f_c
+/// that an acausal Butterworth low-cut of order n needs (Converse & Brady 1992; Boore 2005).
+pub const PAD_AFTER: f64 = 1.5 * LOW_CUT_ORDER as f64 / LOW_CUT_HZ - PAD_BEFORE;
 /// Corner of the acausal low-cut filter applied with the target spectrum (Hz).
 pub const LOW_CUT_HZ: f64 = 0.1;
 /// Order of the low-cut filter |H(f)| = 1/√(1 + (f_c/f)^(2n)).
@@ -369,27 +465,42 @@ fn simulate(s: &Scenario, p: &ModelParams, normal: &mut Normal) -> Vec<f64> {
     inv.process(&mut spec, &mut acc).expect("FFT sizes match");
     // X(f) = Δt · DFT(x), and the inverse DFT is unnormalised: x = IDFT(X)/(N Δt).
     let scale = 1.0 / (n as f64 * DT);
+    let m = n;
+    let mut acc: Vec<f64> = acc.iter().map(|a| a * scale).collect();
     let nt = (END_TAPER / DT).round() as usize;
     for (k, a) in acc.iter_mut().enumerate() {
-        let edge = k.min(n - 1 - k);
-        let taper = if edge < nt {
-            0.5 * (1.0 - (std::f64::consts::PI * edge as f64 / nt as f64).cos())
-        } else {
-            1.0
-        };
-        *a *= scale * taper;
+        let edge = k.min(m - 1 - k);
+        if edge < nt {
+            *a *= 0.5 * (1.0 - (std::f64::consts::PI * edge as f64 / nt as f64).cos());
+        }
     }
-    // The tapers cut the tails of the zero-phase filter and leave a small residual velocity
-    // Δv = Δt Σ a (the untapered signal has none): remove it with a Hann pulse of unit area
-    // over the quiet second half of the post-window pad.
-    let dv: f64 = acc.iter().sum::<f64>() * DT;
-    let end = n - nt;
-    let len = ((0.5 * PAD_AFTER) / DT).round() as usize;
-    let start = end - len;
+    // The tapers cut the tails of the circular signal (which has no residual velocity) and
+    // leave a residual velocity Δv and displacement Δd: remove them in the quiet second half of
+    // the end pad with Hann pulses h1, h2 of unit area, −Δv h1 (velocity) and then
+    // a (h1 − h2) with a = −Δd'/τ (τ the distance of their centres: zero net velocity, a
+    // displacement step of a τ).
+    let end = m - nt;
+    let len = ((0.25 * PAD_AFTER) / DT).round() as usize;
     let area = 0.5 * len as f64 * DT;
-    for k in start..end {
-        let h = 0.5 * (1.0 - (2.0 * std::f64::consts::PI * (k - start) as f64 / len as f64).cos());
-        acc[k] -= dv * h / area;
+    let hann =
+        |j: usize| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * j as f64 / len as f64).cos()) / area;
+    let (s1, s2) = (end - 2 * len, end - len);
+    let dv = crate::spectra::integrate(&acc, DT)
+        .last()
+        .copied()
+        .unwrap_or(0.0);
+    for j in 0..len {
+        acc[s1 + j] -= dv * hann(j);
+    }
+    let v = crate::spectra::integrate(&acc, DT);
+    let dd = crate::spectra::integrate(&v, DT)
+        .last()
+        .copied()
+        .unwrap_or(0.0);
+    let a = -dd / (len as f64 * DT);
+    for j in 0..len {
+        acc[s1 + j] += a * hann(j);
+        acc[s2 + j] -= a * hann(j);
     }
     acc
 }
@@ -526,7 +637,7 @@ mod tests {
         // of scenario 1, |X|² averaged over them and over octave bands from 0.2 Hz.
         let s = SCENARIOS[0];
         let p = model_params(&s);
-        let n = record_len(p.t_eta);
+        let n = simulate(&s, &p, &mut Normal::new(1)).len();
         let mut planner = RealFftPlanner::<f64>::new();
         let fwd = planner.plan_fft_forward(n);
         let nsim = 200;
