@@ -158,7 +158,7 @@ fn p_f_equals_phi_by_hand_from_the_table_and_the_deck_si() {
     let t = bake::read_table(&table_path(&dir)).unwrap();
     assert_eq!(t.frequencies_without_fit, vec![2.25]);
     let rec = synthetic::suite_motion(3);
-    for (f, pga) in [(2.9, 2.5), (3.0, 1.0), (1.1, 0.3)] {
+    for (f, pga) in [(2.9, 0.5), (3.0, 1.0), (1.1, 0.3)] {
         let a = assess::assess_bridge(&t, &BridgeInput::frequency(f), &rec, Some(pga)).unwrap();
         let scaled = rec.scaled_to_pga(pga);
         let ims = bridge::ims16(&Sdof::from_frequency(f, 0.05), &scaled.acc, scaled.dt);
