@@ -58,11 +58,21 @@ fn main() {
     let track = TrackParams::default();
     let speed = 300.0 / 3.6;
     let prepared = Prepared::new(&vehicle, &track, &contact, speed).expect("prepared");
-    let irr = Arc::new(TrackIrregularity::synthesise(
-        &IrregularitySettings::default(),
-        speed * 40.0 + 60.0,
-        0.25,
-    ));
+    let irr = std::sync::OnceLock::new();
+    let irr = || {
+        irr.get_or_init(|| {
+            Arc::new(TrackIrregularity::synthesise(
+                &IrregularitySettings::default(),
+                speed * 40.0 + 60.0,
+                0.25,
+            ))
+        })
+        .clone()
+    };
+    // `PERF_CHECK_CASES=0,2`: only those cases (for profiling)
+    let only: Option<Vec<usize>> = std::env::var("PERF_CHECK_CASES")
+        .ok()
+        .map(|v| v.split(',').filter_map(|c| c.trim().parse().ok()).collect());
     // (record, bridge Hz, PGA m/s², irregularity, max duration s)
     let cases: &[(usize, f64, f64, bool, f64)] = &[
         (0, 2.0, 2.0, false, 12.0),
@@ -73,7 +83,16 @@ fn main() {
         (0, 2.0, 5.0, true, 12.0),
         (4, 2.5, 16.0, true, 10.0),
     ];
-    for &(ri, f, pga, with_irr, dmax) in cases {
+    // `PERF_CHECK_SECONDS=4`: shorter records (for profiling; the results then differ)
+    let cap: f64 = std::env::var("PERF_CHECK_SECONDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::INFINITY);
+    for (ci, &(ri, f, pga, with_irr, dmax)) in cases.iter().enumerate() {
+        let dmax = dmax.min(cap);
+        if only.as_ref().is_some_and(|o| !o.contains(&ci)) {
+            continue;
+        }
         let r = &recs[ri];
         let n = ((dmax / r.dt).floor() as usize + 1).min(r.acc.len());
         let acc: Vec<f64> = r.acc[..n].iter().map(|a| a * pga).collect();
@@ -81,10 +100,17 @@ fn main() {
         let cfg = SimConfig {
             speed,
             record_every: Some(10),
-            irregularity: with_irr.then(|| irr.clone()),
+            irregularity: with_irr.then(irr),
             ..SimConfig::default()
         };
+        let t0 = std::time::Instant::now();
         let mut res = prepared.run(Some(&deck), &cfg);
+        let wall = t0.elapsed().as_secs_f64();
+        eprintln!(
+            "case {ci}: {:.2} s simulated in {wall:.3} s, real-time factor {:.1}",
+            res.time,
+            res.time / wall
+        );
         let h = res.histories.take().map(|h| hash_histories(&h));
         println!(
             "rec {ri} ({}) f {f} pga {pga} irr {with_irr}: {res:?} histories {h:016x?}",
