@@ -21,6 +21,9 @@ use super::params::DamperCurve;
 pub const MAX_KNEES: usize = 4;
 /// Maximum number of non-zero entries of an element's `G`.
 pub const MAX_G: usize = 10;
+/// Length of the padded coordinate arrays of the element loop (a power of two above `N_DOF`).
+pub const PAD: usize = 64;
+const _: () = assert!(super::model::N_DOF <= PAD && PAD.is_power_of_two());
 
 /// Piecewise-linear, odd damper law with a fixed-size table (no heap in the time loop).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -214,6 +217,29 @@ impl Element {
             dv += self.g[i] * v[j];
         }
         (d, dv)
+    }
+
+    /// [`Element::elongation`] on interleaved, padded `(x, v)` pairs (index masked, so no bounds
+    /// checks; the same operations in the same order, so the same bits).
+    #[inline(always)]
+    pub fn elongation_padded(&self, xv: &[[f64; 2]; PAD]) -> (f64, f64) {
+        let n = self.n.min(MAX_G);
+        let (mut d, mut dv) = (0.0, 0.0);
+        for (&j, &g) in self.idx[..n].iter().zip(&self.g[..n]) {
+            let p = xv[usize::from(j) & (PAD - 1)];
+            d += g * p[0];
+            dv += g * p[1];
+        }
+        (d, dv)
+    }
+
+    /// [`Element::apply`] on a padded force vector (index masked; same operations, same bits).
+    #[inline(always)]
+    pub fn apply_padded(&self, f: f64, q: &mut [f64; PAD]) {
+        let n = self.n.min(MAX_G);
+        for (&j, &g) in self.idx[..n].iter().zip(&self.g[..n]) {
+            q[usize::from(j) & (PAD - 1)] -= f * g;
+        }
     }
 
     /// Tension (N) at elongation `d`, rate `dv`, internal states `s`; writes the rate of its

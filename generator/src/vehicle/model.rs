@@ -16,7 +16,7 @@
 //! spring, car/8 + frame/4 per axle box), so the nominal geometry is in equilibrium apart from
 //! the contact and rail compression, which [`super::equilibrium`] solves for.
 
-use super::elements::{DamperLaw, Element, Kind, Law};
+use super::elements::{DamperLaw, Element, Kind, Law, PAD};
 use super::params::Vehicle;
 use crate::track::{RailOscillators, TrackParams};
 use crate::wheel_rail::Side;
@@ -352,11 +352,23 @@ impl Model {
         q: &mut [f64],
         sdot: &mut [f64],
     ) {
-        for el in &self.elements {
-            let (d, dv) = el.elongation(x, v);
-            let f = el.tension(d, dv, s, sdot);
-            el.apply(f, q);
+        // Padded copies: the element loop then indexes without bounds checks (the element rows
+        // only name coordinates below N_DOF, checked in `Element::add` via u16 and here).
+        let n = x.len().min(v.len()).min(PAD);
+        let mut xv = [[0.0; 2]; PAD];
+        for (p, (&xi, &vi)) in xv.iter_mut().zip(x[..n].iter().zip(&v[..n])) {
+            *p = [xi, vi];
         }
+        let nq = q.len().min(PAD);
+        let mut qq = [0.0; PAD];
+        qq[..nq].copy_from_slice(&q[..nq]);
+        for el in &self.elements {
+            debug_assert!(el.row().all(|(j, _)| j < n && j < nq));
+            let (d, dv) = el.elongation_padded(&xv);
+            let f = el.tension(d, dv, s, sdot);
+            el.apply_padded(f, &mut qq);
+        }
+        q[..nq].copy_from_slice(&qq[..nq]);
     }
 
     /// Tension (N) of element `i` at `x`, `v`, `s`.
