@@ -188,7 +188,8 @@ impl TrackIrregularity {
             return [0.0; 4];
         }
         let u = x / self.dx;
-        let i = u.floor() as usize;
+        // u >= 0 here (x >= 0, dx > 0), so truncation = floor (without the libm call)
+        let i = crate::contact::profile::index_of(u);
         if i + 1 >= n {
             return [0.0; 4];
         }

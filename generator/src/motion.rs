@@ -40,7 +40,8 @@ impl DeckMotion {
             return DeckSample::default();
         }
         let x = t / self.dt;
-        let i = x.floor() as usize;
+        // x >= 0 here, so truncation = floor (without the libm call)
+        let i = crate::contact::profile::index_of(x);
         if i + 1 >= n {
             return DeckSample {
                 y: self.lateral[n - 1],

@@ -26,6 +26,14 @@ use std::path::Path;
 
 use super::ContactError;
 
+/// `f as usize` (truncation; negative and NaN give 0) through `i64`, cheaper than the
+/// saturating `u64` conversion and the same below `2^63` (larger values saturate and fail the
+/// callers' range checks either way).
+#[inline(always)]
+pub fn index_of(f: f64) -> usize {
+    (f as i64).max(0) as usize
+}
+
 /// A function `h(x)` sampled on a uniform grid with its first two derivatives (m, -, 1/m).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampledProfile {
@@ -82,7 +90,7 @@ impl SampledProfile {
         if !(f >= 0.0) {
             return None;
         }
-        let i = f as usize;
+        let i = index_of(f);
         if i + 1 >= self.h.len() {
             if i + 1 == self.h.len() && f <= i as f64 {
                 return Some((self.h[i], self.d1[i], self.d2[i]));
@@ -101,7 +109,7 @@ impl SampledProfile {
         if !(f >= 0.0) {
             return 0.0;
         }
-        let i = f as usize;
+        let i = index_of(f);
         if i + 1 >= self.d1.len() {
             return 0.0;
         }
@@ -116,7 +124,7 @@ impl SampledProfile {
         if !(f >= 0.0) {
             return below;
         }
-        let i = f as usize;
+        let i = index_of(f);
         if i + 1 >= self.h.len() {
             return below;
         }

@@ -9,6 +9,7 @@
 use rayon::prelude::*;
 
 use super::geometry::{Geometry, SearchPose, NO_RAIL};
+use super::profile::index_of;
 use super::PatchBuilder;
 
 /// Number of interpolated values per patch.
@@ -173,7 +174,7 @@ impl ContactTable {
         if !(fy >= 0.0 && fp >= 0.0) {
             return false;
         }
-        let (iy, ip) = (fy as usize, fp as usize);
+        let (iy, ip) = (index_of(fy), index_of(fp));
         if iy + 1 >= g.ny || ip + 1 >= g.np {
             return false;
         }

@@ -178,7 +178,9 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
             for side in [Side::Left, Side::Right] {
                 let w = wheel_index(k, side);
                 let rail = self.rail_state(x, v, w);
-                let r = self.contact.evaluate(side, &ws, &rail, self.speed);
+                // evaluated in place (no copy of the result)
+                self.results[w] = self.contact.evaluate(side, &ws, &rail, self.speed);
+                let r = &self.results[w];
                 q[i] += r.force[1];
                 q[i + 1] += r.force[2];
                 q[i + 2] += r.moment[0];
@@ -202,7 +204,6 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
                     + r.moment[2] * ws.vpsi
                     + r.rail_force[0] * rail.vy
                     + r.rail_force[1] * rail.vz;
-                self.results[w] = r;
             }
         }
         self.contact_power = power;
