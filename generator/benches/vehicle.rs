@@ -20,8 +20,10 @@
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion};
+use generator::bridge::{deck_motion, Sdof};
 use generator::contact::{ContactConfig, NonlinearContact};
 use generator::motion::DeckMotion;
+use generator::records::{self, ComponentChoice};
 use generator::track::TrackParams;
 use generator::vehicle::model::{dof, N_DOF};
 use generator::vehicle::{Prepared, SimConfig, SimpleContact, Vehicle};
@@ -29,6 +31,8 @@ use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetSta
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::Instant;
 
 /// Simulated seconds per iteration.
 const SIM_S: f64 = 3.0;
@@ -82,6 +86,38 @@ fn bridge_deck(duration: f64) -> DeckMotion {
         yg += vg * dt;
     }
     d
+}
+
+/// The deck motion of the issue's case, as the campaign builds it: FEMA P695 far-field record 1
+/// (first component, `../shared/records/fema-p695-far-field` beside the workspace) scaled to
+/// PGA 1 m/s² and then by 2, through the 2 Hz, 5 % SDOF bridge. `None` (with a notice) when the
+/// folder is missing.
+fn fema_deck() -> Option<(String, DeckMotion)> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("..")
+        .join("shared")
+        .join("records")
+        .join("fema-p695-far-field");
+    if !dir.is_dir() {
+        eprintln!("notice: ../shared/records/fema-p695-far-field not found; skipping the FEMA bench");
+        return None;
+    }
+    let recs = records::read_folder(&dir, ComponentChoice::First).ok()?;
+    let r = recs.first()?.scaled_to_pga(1.0);
+    let acc: Vec<f64> = r.acc.iter().map(|a| a * 2.0).collect();
+    Some((r.name.clone(), deck_motion(&Sdof::from_frequency(2.0, 0.05), &acc, r.dt)))
+}
+
+/// Best of `n` wall times (s) of `f`.
+fn best_of<T>(n: usize, mut f: impl FnMut() -> T) -> f64 {
+    (0..n)
+        .map(|_| {
+            let t0 = Instant::now();
+            black_box(f());
+            t0.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Contact replaced by constant static wheel loads (for the cost split).
@@ -150,6 +186,37 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(p_c.run(Some(&deck), &cfg)).max_lift)
     });
     g.finish();
+
+    if let Some((name, fema)) = fema_deck() {
+        // the campaign's run settings: 2 s tail, stop at 28 mm
+        let cfg = SimConfig::default();
+        let r = p_nl.run(Some(&fema), &cfg);
+        let (t_nl, t_c) = (
+            best_of(3, || p_nl.run(Some(&fema), &cfg)),
+            best_of(3, || p_c.run(Some(&fema), &cfg)),
+        );
+        eprintln!(
+            "FEMA record 1 ({name}), PGA 2 m/s², 2 Hz bridge: {:.1} s simulated, max lift {:.2} mm, \
+             outcome {:?}; best of 3: full model {:.3} s (real-time factor {:.1}), constant \
+             contact {:.3} s (contact {:.0} % of the run)",
+            r.time,
+            r.max_lift * 1e3,
+            r.outcome,
+            t_nl,
+            r.time / t_nl,
+            t_c,
+            100.0 * (t_nl - t_c) / t_nl
+        );
+        let mut g = c.benchmark_group("vehicle_fema1_pga2_2hz");
+        g.sample_size(10);
+        g.bench_function("run_nonlinear", |b| {
+            b.iter(|| black_box(p_nl.run(Some(&fema), &cfg)).max_lift)
+        });
+        g.bench_function("run_constant_contact", |b| {
+            b.iter(|| black_box(p_c.run(Some(&fema), &cfg)).max_lift)
+        });
+        g.finish();
+    }
 
     let mut g = c.benchmark_group("vehicle_step_parts");
     let x = p_nl.x0;

@@ -120,6 +120,20 @@ pub trait WheelRail: Sync {
     fn evaluate(&self, side: Side, ws: &WheelsetState, rail: &RailState, speed: f64)
         -> WheelResult;
 
+    /// [`WheelRail::evaluate`] written into `out` (the same result; a model may override it to
+    /// avoid copying the result).
+    #[inline]
+    fn evaluate_into(
+        &self,
+        side: Side,
+        ws: &WheelsetState,
+        rail: &RailState,
+        speed: f64,
+        out: &mut WheelResult,
+    ) {
+        *out = self.evaluate(side, ws, rail, speed);
+    }
+
     /// Nominal rolling radius r0 (m).
     fn nominal_radius(&self) -> f64;
 

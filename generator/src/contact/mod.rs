@@ -614,11 +614,17 @@ impl NonlinearContact {
     }
 
     /// Contact of a left wheel (flange towards -y).
-    fn evaluate_left(&self, ws: &WheelsetState, rail: &RailState, speed: f64) -> WheelResult {
+    fn evaluate_left(
+        &self,
+        ws: &WheelsetState,
+        rail: &RailState,
+        speed: f64,
+        out: &mut WheelResult,
+    ) {
         let pose = self.pose(ws, rail);
         let mut pats = [[0.0; NF]; 2];
         self.patches(&pose, &mut pats);
-        let mut out = WheelResult {
+        *out = WheelResult {
             min_gap: f64::INFINITY,
             ..WheelResult::default()
         };
@@ -700,7 +706,6 @@ impl NonlinearContact {
             out.n_patches += 1;
         }
         out.rail_force = [-out.force[1], -out.force[2]];
-        out
     }
 }
 
@@ -751,16 +756,29 @@ impl WheelRail for NonlinearContact {
         rail: &RailState,
         speed: f64,
     ) -> WheelResult {
+        let mut r = WheelResult::default();
+        self.evaluate_into(side, ws, rail, speed, &mut r);
+        r
+    }
+
+    #[inline]
+    fn evaluate_into(
+        &self,
+        side: Side,
+        ws: &WheelsetState,
+        rail: &RailState,
+        speed: f64,
+        r: &mut WheelResult,
+    ) {
         match side {
-            Side::Left => self.evaluate_left(ws, rail, speed),
+            Side::Left => self.evaluate_left(ws, rail, speed, r),
             Side::Right => {
                 let (m, mr) = mirror_if_right(side, ws, rail);
-                let mut r = self.evaluate_left(&m, &mr, speed);
+                self.evaluate_left(&m, &mr, speed, r);
                 r.force[1] = -r.force[1];
                 r.moment[0] = -r.moment[0];
                 r.moment[2] = -r.moment[2];
                 r.rail_force[0] = -r.rail_force[0];
-                r
             }
         }
     }

@@ -35,7 +35,6 @@ pub struct CarSystem<'a, C: WheelRail> {
     /// Generalised contact forces on wheelset and rail coordinates at the last evaluation (N,
     /// N m), for work accounting `W = sum (Q_n + Q_n+1)/2 . (x_n+1 - x_n)`.
     pub contact_forces: [f64; N_DOF],
-    q: [f64; N_DOF],
 }
 
 impl<'a, C: WheelRail> CarSystem<'a, C> {
@@ -51,7 +50,6 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
             base: [[0.0; 4]; N_WHEELS],
             contact_power: 0.0,
             contact_forces: [0.0; N_DOF],
-            q: [0.0; N_DOF],
         }
     }
 
@@ -179,7 +177,8 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
                 let w = wheel_index(k, side);
                 let rail = self.rail_state(x, v, w);
                 // evaluated in place (no copy of the result)
-                self.results[w] = self.contact.evaluate(side, &ws, &rail, self.speed);
+                self.contact
+                    .evaluate_into(side, &ws, &rail, self.speed, &mut self.results[w]);
                 let r = &self.results[w];
                 q[i] += r.force[1];
                 q[i + 1] += r.force[2];
@@ -228,7 +227,8 @@ impl<C: WheelRail> SecondOrderSystem for CarSystem<'_, C> {
         a: &mut [f64],
         sdot: &mut [f64],
     ) {
-        let mut q = self.q;
+        // scratch: `forces` overwrites every entry
+        let mut q = [0.0; N_DOF];
         self.forces(t, x, v, s, &mut q, sdot);
         let m = self.model;
         for i in 0..N_VEHICLE {
@@ -248,6 +248,5 @@ impl<C: WheelRail> SecondOrderSystem for CarSystem<'_, C> {
                     .acceleration(x[r + 1], v[r + 1], b[1], b[3], q[r + 1]);
             }
         }
-        self.q = q;
     }
 }
