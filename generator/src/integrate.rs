@@ -126,17 +126,27 @@ impl Zhai {
         let cxp = self.psi * dt2;
         let cv = (1.0 + self.phi) * dt;
         let cvp = self.phi * dt;
-        for i in 0..self.x.len() {
-            let a = self.a[i];
-            let ap = self.a_prev[i];
-            self.x[i] += self.v[i] * dt + cx * a - cxp * ap;
-            self.v[i] += cv * a - cvp * ap;
-            self.a_prev[i] = a;
+        // zipped (no bounds checks); the same operations per entry as the indexed form
+        for (((x, v), &a), ap) in self
+            .x
+            .iter_mut()
+            .zip(self.v.iter_mut())
+            .zip(&self.a)
+            .zip(self.a_prev.iter_mut())
+        {
+            let a_old = *ap;
+            *x += *v * dt + cx * a - cxp * a_old;
+            *v += cv * a - cvp * a_old;
+            *ap = a;
         }
-        for i in 0..self.s.len() {
-            let d = self.sd[i];
-            self.s[i] += cv * d - cvp * self.sd_prev[i];
-            self.sd_prev[i] = d;
+        for ((s, &d), dp) in self
+            .s
+            .iter_mut()
+            .zip(&self.sd)
+            .zip(self.sd_prev.iter_mut())
+        {
+            *s += cv * d - cvp * *dp;
+            *dp = d;
         }
         self.steps += 1;
         self.t += dt;
