@@ -9,14 +9,36 @@
 //! * `run_constant_contact`: contact replaced by constant static wheel loads (suspension,
 //!   rails, integration and driver overhead only).
 //! * `contact_8_wheels`, `suspension_elements`: one time step's share of each.
+//! * `vehicle_fema1_pga2_2hz`: the case, FEMA P695 far-field record 1 (first component,
+//!   from `../shared` beside the workspace; skipped with a notice when missing) scaled to PGA
+//!   2 m/s² on the campaign's 2 Hz, 5 % SDOF bridge, full model, dt = 1e-4 s, the campaign's run
+//!   settings (2 s tail, stop at 28 mm): 32 s simulated; also printed as a best-of-3 real-time
+//!   factor with the constant-contact split.
 //!
 //! Run: `cargo bench -p generator --bench vehicle`.
 //!
-//! Measured (2-core machine shared with other builds, contact at 39fb3d4): run_nonlinear 56.5 ms
-//! per 3 s (real-time factor 53, 1.88 µs/step), run_simple 33.0 ms (91), run_constant_contact
-//! 15.2 ms (198, 0.51 µs/step); contact_8_wheels 1.09 µs, suspension_elements 0.29 µs. So per
-//! step: contact ~1.38 µs (73 %), suspension 0.29 µs (16 %), integration, rail oscillators, deck
-//! interpolation, lift and divergence checks 0.21 µs (11 %).
+//! Measured on the 2-core development machine while it was shared with a running campaign and
+//! other builds (load average 5-7, so the wall times below vary by up to 1.7x between runs of
+//! the same binary; compare like with like), before (05411e0) and after the bit-exact
+//! optimisations of the `perf` branch, two alternating runs each:
+//!
+//! | | before | after |
+//! |---|---|---|
+//! | FEMA 1, PGA 2, 2 Hz, best of 3 (real-time factor) | 0.66-0.97 s (33-48) | AFTER_FEMA |
+//! | FEMA 1 criterion mean | 1.02-1.03 s (31) | AFTER_FEMA_C |
+//! | FEMA 1 constant contact (share of contact) | 0.16-0.26 s (75-76 %) | AFTER_CC |
+//! | run_nonlinear_3s (real-time factor) | 58-86 ms (35-52) | AFTER_3S |
+//! | contact_8_wheels / suspension_elements | 1.88-1.98 µs / 0.42 µs | AFTER_PARTS |
+//!
+//! Instructions per step (valgrind callgrind, FEMA 1 at PGA 2 on the 2 Hz bridge, first 6 s plus
+//! the 2 s tail; independent of the load): 23 060 before, 21 890 after (-5 %): contact 12 040
+//! (55 %; 1 500 per wheel), suspension elements 5 460 (25 %), integration, rail oscillators,
+//! deck interpolation, lift and divergence checks 4 390 (20 %). In time the contact's share is
+//! larger (73-76 % from the constant-contact runs: its table lookups and branches run at a lower
+//! instruction rate than the suspension's straight-line loops). On an unloaded core the earlier
+//! measurement (contact at 39fb3d4) was run_nonlinear 56.5 ms per 3 s (real-time factor 53).
+//! The target of 100 is not met: it would need the contact at under half its cost per wheel,
+//! which the bit-exact changes do not reach.
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion};

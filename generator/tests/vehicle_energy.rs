@@ -6,13 +6,18 @@ use generator::vehicle::model::{dof, N_DOF};
 use generator::vehicle::normal_only::NormalOnly;
 use generator::vehicle::system::CarSystem;
 use generator::vehicle::{Prepared, SimpleContact, Vehicle};
-use generator::wheel_rail::WheelRail;
+use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Report, not a gate: with the refitted LMA profile of the contact branch (6230810) the
-/// nonlinear contact's own normal forces (mu = 0, with or without tables, or its patches through
-/// [`NormalOnly`]) are not exactly conservative: the energy wanders by up to 5 J over 10 s on a 108 J
-/// disturbance (4.7 %), against 0.05 J with the earlier profile. The integrator and the assembly
-/// are checked by the gate below with an exactly conservative contact.
+/// Report, not a gate. When this test was written (73b89fd: refitted LMA profile of 6230810, one
+/// patch per fixed tread/flange part of the wheel) the nonlinear contact's own normal forces
+/// (mu = 0, with or without tables, or its patches through [`NormalOnly`]) wandered by up to 5 J
+/// over 10 s on a 108 J disturbance (4.7 %). The contact as merged since (two-point contact of
+/// 2292128: the deepest minimum plus the deepest other minimum behind a barrier, replacing the
+/// fixed split whose force jumped by 28 % where the contact point jumped) drifts by 0.078 J
+/// (0.072 %) with tables, 0.060 J (0.056 %) without, NormalOnly 0.081 J (not bisected; see
+/// `energy_drift_diagnosis_report`). The integrator and the assembly are checked by the gate
+/// below with an exactly conservative contact.
 #[test]
 #[ignore = "report: energy drift of the nonlinear contact (not conservative at the 0.1 % level)"]
 fn energy_with_nonlinear_contact_report() {
@@ -27,6 +32,102 @@ fn energy_with_nonlinear_contact_report() {
         "mu = 0: {:.3e} J of {:.3e} J; NormalOnly: {:.3e} J",
         e.0, e.1, n.0
     );
+}
+
+/// The nonlinear contact (mu = 0) with each patch's normal force rescaled, to find what makes
+/// it non-conservative. `cos_fix`: `N = (delta_z / G)^(3/2) / cos(delta')`, i.e. the force whose
+/// potential is a function of the vertical gap `delta_z` alone (`V = (2/5) G^(-3/2)
+/// delta_z^(5/2)`; its gradient in the rail frame is `(tan delta', 1) dV/d(delta_z)`, a force of
+/// magnitude `V' / cos(delta')` along the same normal), instead of the model's `N = (delta_z
+/// cos(delta') / G)^(3/2)`: factor `cos(delta')^(-5/2)`. `const_g`: `G` fixed (instead of
+/// `G(R)` at the contact point): factor `(G(R) / G)^(3/2)`. Forces, moments and rail forces are
+/// scaled by the factor (exact with one patch; with two, by the normal-force-weighted mean
+/// factor, counted in `two`).
+struct Rescaled<'a> {
+    inner: &'a NonlinearContact,
+    cant: f64,
+    cos_fix: bool,
+    const_g: Option<f64>,
+    two: AtomicUsize,
+    evals: AtomicUsize,
+}
+
+impl WheelRail for Rescaled<'_> {
+    fn evaluate(&self, side: Side, ws: &WheelsetState, rail: &RailState, v: f64) -> WheelResult {
+        let mut r = self.inner.evaluate(side, ws, rail, v);
+        self.evals.fetch_add(1, Ordering::Relaxed);
+        if r.n_patches == 0 {
+            return r;
+        }
+        if r.n_patches > 1 {
+            self.two.fetch_add(1, Ordering::Relaxed);
+        }
+        let (mut num, mut den) = (0.0, 0.0);
+        for p in &r.patches[..r.n_patches] {
+            let mut k = 1.0;
+            if self.cos_fix {
+                k *= (p.angle - self.cant).cos().powf(-2.5);
+            }
+            if let Some(g0) = self.const_g {
+                let g = p.penetration / p.normal.powf(2.0 / 3.0);
+                k *= (g / g0).powf(1.5);
+            }
+            num += k * p.normal;
+            den += p.normal;
+        }
+        let k = if den > 0.0 { num / den } else { 1.0 };
+        r.force.iter_mut().for_each(|f| *f *= k);
+        r.moment.iter_mut().for_each(|m| *m *= k);
+        r.rail_force.iter_mut().for_each(|f| *f *= k);
+        r
+    }
+    fn nominal_radius(&self) -> f64 {
+        self.inner.nominal_radius()
+    }
+    fn half_contact_spacing(&self) -> f64 {
+        self.inner.half_contact_spacing()
+    }
+}
+
+/// Report (diagnosis of the drift above): which part of the normal law is not conservative.
+#[test]
+#[ignore = "report: diagnosis of the nonlinear contact's energy drift"]
+fn energy_drift_diagnosis_report() {
+    let cfg = ContactConfig {
+        mu: 0.0,
+        ..ContactConfig::default()
+    };
+    let c = NonlinearContact::new(&cfg).unwrap();
+    // G of the default worn-tread law at the centred rolling radius
+    let g0 = 3.86e-8 * c.spin_radius().powf(-0.115);
+    let direct = c.without_tables();
+    let runs = [
+        (&c, false, None),
+        (&c, true, None),
+        (&c, false, Some(g0)),
+        (&c, true, Some(g0)),
+        (&direct, false, None),
+    ];
+    for (inner, cos_fix, const_g) in runs {
+        let w = Rescaled {
+            inner,
+            cant: cfg.cant,
+            cos_fix,
+            const_g,
+            two: AtomicUsize::new(0),
+            evals: AtomicUsize::new(0),
+        };
+        let (e, scale) = energy_error(&w);
+        eprintln!(
+            "tables {}, cos_fix {cos_fix}, constant G {}: drift {e:.3e} J of {scale:.3e} J ({:.3} %), \
+             two-patch evaluations {} of {}",
+            inner.table().is_some(),
+            const_g.is_some(),
+            100.0 * e / scale,
+            w.two.load(Ordering::Relaxed),
+            w.evals.load(Ordering::Relaxed)
+        );
+    }
 }
 
 #[test]
