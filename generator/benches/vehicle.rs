@@ -24,11 +24,11 @@
 //!
 //! | | before | after |
 //! |---|---|---|
-//! | FEMA 1, PGA 2, 2 Hz, best of 3 (real-time factor) | 0.66-0.97 s (33-48) | AFTER_FEMA |
-//! | FEMA 1 criterion mean | 1.02-1.03 s (31) | AFTER_FEMA_C |
-//! | FEMA 1 constant contact (share of contact) | 0.16-0.26 s (75-76 %) | AFTER_CC |
-//! | run_nonlinear_3s (real-time factor) | 58-86 ms (35-52) | AFTER_3S |
-//! | contact_8_wheels / suspension_elements | 1.88-1.98 µs / 0.42 µs | AFTER_PARTS |
+//! | FEMA 1, PGA 2, 2 Hz, best of 3 (real-time factor) | 0.66-0.97 s (33-48) | 0.59-0.87 s (37-55) |
+//! | FEMA 1 criterion mean (real-time factor) | 1.02-1.03 s (31) | 0.64-0.88 s (36-50) |
+//! | FEMA 1 constant contact, best of 3 (share of contact) | 0.16-0.24 s (75-76 %) | 0.16-0.24 s (72-73 %) |
+//! | run_nonlinear_3s (real-time factor) | 58-86 ms (35-52) | 78-85 ms (35-38) |
+//! | contact_8_wheels / suspension_elements | 1.88-1.98 µs / 0.42 µs | 1.35-2.01 µs / 0.38-0.43 µs |
 //!
 //! Instructions per step (valgrind callgrind, FEMA 1 at PGA 2 on the 2 Hz bridge, first 6 s plus
 //! the 2 s tail; independent of the load): 23 060 before, 21 890 after (-5 %): contact 12 040
