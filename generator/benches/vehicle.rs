@@ -122,13 +122,18 @@ fn fema_deck() -> Option<(String, DeckMotion)> {
         .join("records")
         .join("fema-p695-far-field");
     if !dir.is_dir() {
-        eprintln!("notice: ../shared/records/fema-p695-far-field not found; skipping the FEMA bench");
+        eprintln!(
+            "notice: ../shared/records/fema-p695-far-field not found; skipping the FEMA bench"
+        );
         return None;
     }
     let recs = records::read_folder(&dir, ComponentChoice::First).ok()?;
     let r = recs.first()?.scaled_to_pga(1.0);
     let acc: Vec<f64> = r.acc.iter().map(|a| a * 2.0).collect();
-    Some((r.name.clone(), deck_motion(&Sdof::from_frequency(2.0, 0.05), &acc, r.dt)))
+    Some((
+        r.name.clone(),
+        deck_motion(&Sdof::from_frequency(2.0, 0.05), &acc, r.dt),
+    ))
 }
 
 /// Best of `n` wall times (s) of `f`.

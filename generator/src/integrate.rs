@@ -139,12 +139,7 @@ impl Zhai {
             *v += cv * a - cvp * a_old;
             *ap = a;
         }
-        for ((s, &d), dp) in self
-            .s
-            .iter_mut()
-            .zip(&self.sd)
-            .zip(self.sd_prev.iter_mut())
-        {
+        for ((s, &d), dp) in self.s.iter_mut().zip(&self.sd).zip(self.sd_prev.iter_mut()) {
             *s += cv * d - cvp * *dp;
             *dp = d;
         }
