@@ -30,6 +30,10 @@
 //! | run_nonlinear_3s (real-time factor) | 58-86 ms (35-52) | 78-85 ms (35-38) |
 //! | contact_8_wheels / suspension_elements | 1.88-1.98 µs / 0.42 µs | 1.35-2.01 µs / 0.38-0.43 µs |
 //!
+//! A cleaner before/after: the `perf_check` example's seven runs, the two binaries alternated,
+//! best of 5 each: 8-12 % less wall time in every run; its case 0 (FEMA 1, PGA 2, 2 Hz, first
+//! 12 s plus the 2 s tail) went from a real-time factor of 44 to 50.
+//!
 //! Instructions per step (valgrind callgrind, FEMA 1 at PGA 2 on the 2 Hz bridge, first 6 s plus
 //! the 2 s tail; independent of the load): 23 060 before, 21 890 after (-5 %): contact 12 040
 //! (55 %; 1 500 per wheel), suspension elements 5 460 (25 %), integration, rail oscillators,
