@@ -9,19 +9,47 @@
 //! * `run_constant_contact`: contact replaced by constant static wheel loads (suspension,
 //!   rails, integration and driver overhead only).
 //! * `contact_8_wheels`, `suspension_elements`: one time step's share of each.
+//! * `vehicle_fema1_pga2_2hz`: the issue's case, FEMA P695 far-field record 1 (first component,
+//!   from `../shared` beside the workspace; skipped with a notice when missing) scaled to PGA
+//!   2 m/s² on the campaign's 2 Hz, 5 % SDOF bridge, full model, dt = 1e-4 s, the campaign's run
+//!   settings (2 s tail, stop at 28 mm): 32 s simulated; also printed as a best-of-3 real-time
+//!   factor with the constant-contact split.
 //!
 //! Run: `cargo bench -p generator --bench vehicle`.
 //!
-//! Measured (2-core machine shared with other builds, contact at 39fb3d4): run_nonlinear 56.5 ms
-//! per 3 s (real-time factor 53, 1.88 µs/step), run_simple 33.0 ms (91), run_constant_contact
-//! 15.2 ms (198, 0.51 µs/step); contact_8_wheels 1.09 µs, suspension_elements 0.29 µs. So per
-//! step: contact ~1.38 µs (73 %), suspension 0.29 µs (16 %), integration, rail oscillators, deck
-//! interpolation, lift and divergence checks 0.21 µs (11 %).
+//! Measured on the 2-core development machine while it was shared with a running campaign and
+//! other builds (load average 5-7, so the wall times below vary by up to 1.7x between runs of
+//! the same binary; compare like with like), before (05411e0) and after the bit-exact
+//! optimisations of the `perf` branch, two alternating runs each:
+//!
+//! | | before | after |
+//! |---|---|---|
+//! | FEMA 1, PGA 2, 2 Hz, best of 3 (real-time factor) | 0.66-0.97 s (33-48) | 0.59-0.87 s (37-55) |
+//! | FEMA 1 criterion mean (real-time factor) | 1.02-1.03 s (31) | 0.64-0.88 s (36-50) |
+//! | FEMA 1 constant contact, best of 3 (share of contact) | 0.16-0.24 s (75-76 %) | 0.16-0.24 s (72-73 %) |
+//! | run_nonlinear_3s (real-time factor) | 58-86 ms (35-52) | 78-85 ms (35-38) |
+//! | contact_8_wheels / suspension_elements | 1.88-1.98 µs / 0.42 µs | 1.35-2.01 µs / 0.38-0.43 µs |
+//!
+//! A cleaner before/after: the `perf_check` example's seven runs, the two binaries alternated,
+//! best of 5 each: 8-12 % less wall time in every run; its case 0 (FEMA 1, PGA 2, 2 Hz, first
+//! 12 s plus the 2 s tail) went from a real-time factor of 44 to 50.
+//!
+//! Instructions per step (valgrind callgrind, FEMA 1 at PGA 2 on the 2 Hz bridge, first 6 s plus
+//! the 2 s tail; independent of the load): 23 060 before, 21 890 after (-5 %): contact 12 040
+//! (55 %; 1 500 per wheel), suspension elements 5 460 (25 %), integration, rail oscillators,
+//! deck interpolation, lift and divergence checks 4 390 (20 %). In time the contact's share is
+//! larger (73-76 % from the constant-contact runs: its table lookups and branches run at a lower
+//! instruction rate than the suspension's straight-line loops). On an unloaded core the earlier
+//! measurement (contact at 39fb3d4) was run_nonlinear 56.5 ms per 3 s (real-time factor 53).
+//! The target of 100 is not met: it would need the contact at under half its cost per wheel,
+//! which the bit-exact changes do not reach.
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion};
+use generator::bridge::{deck_motion, Sdof};
 use generator::contact::{ContactConfig, NonlinearContact};
 use generator::motion::DeckMotion;
+use generator::records::{self, ComponentChoice};
 use generator::track::TrackParams;
 use generator::vehicle::model::{dof, N_DOF};
 use generator::vehicle::{Prepared, SimConfig, SimpleContact, Vehicle};
@@ -29,6 +57,8 @@ use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetSta
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::Instant;
 
 /// Simulated seconds per iteration.
 const SIM_S: f64 = 3.0;
@@ -82,6 +112,43 @@ fn bridge_deck(duration: f64) -> DeckMotion {
         yg += vg * dt;
     }
     d
+}
+
+/// The deck motion of the issue's case, as the campaign builds it: FEMA P695 far-field record 1
+/// (first component, `../shared/records/fema-p695-far-field` beside the workspace) scaled to
+/// PGA 1 m/s² and then by 2, through the 2 Hz, 5 % SDOF bridge. `None` (with a notice) when the
+/// folder is missing.
+fn fema_deck() -> Option<(String, DeckMotion)> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("..")
+        .join("shared")
+        .join("records")
+        .join("fema-p695-far-field");
+    if !dir.is_dir() {
+        eprintln!(
+            "notice: ../shared/records/fema-p695-far-field not found; skipping the FEMA bench"
+        );
+        return None;
+    }
+    let recs = records::read_folder(&dir, ComponentChoice::First).ok()?;
+    let r = recs.first()?.scaled_to_pga(1.0);
+    let acc: Vec<f64> = r.acc.iter().map(|a| a * 2.0).collect();
+    Some((
+        r.name.clone(),
+        deck_motion(&Sdof::from_frequency(2.0, 0.05), &acc, r.dt),
+    ))
+}
+
+/// Best of `n` wall times (s) of `f`.
+fn best_of<T>(n: usize, mut f: impl FnMut() -> T) -> f64 {
+    (0..n)
+        .map(|_| {
+            let t0 = Instant::now();
+            black_box(f());
+            t0.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Contact replaced by constant static wheel loads (for the cost split).
@@ -150,6 +217,37 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(p_c.run(Some(&deck), &cfg)).max_lift)
     });
     g.finish();
+
+    if let Some((name, fema)) = fema_deck() {
+        // the campaign's run settings: 2 s tail, stop at 28 mm
+        let cfg = SimConfig::default();
+        let r = p_nl.run(Some(&fema), &cfg);
+        let (t_nl, t_c) = (
+            best_of(3, || p_nl.run(Some(&fema), &cfg)),
+            best_of(3, || p_c.run(Some(&fema), &cfg)),
+        );
+        eprintln!(
+            "FEMA record 1 ({name}), PGA 2 m/s², 2 Hz bridge: {:.1} s simulated, max lift {:.2} mm, \
+             outcome {:?}; best of 3: full model {:.3} s (real-time factor {:.1}), constant \
+             contact {:.3} s (contact {:.0} % of the run)",
+            r.time,
+            r.max_lift * 1e3,
+            r.outcome,
+            t_nl,
+            r.time / t_nl,
+            t_c,
+            100.0 * (t_nl - t_c) / t_nl
+        );
+        let mut g = c.benchmark_group("vehicle_fema1_pga2_2hz");
+        g.sample_size(10);
+        g.bench_function("run_nonlinear", |b| {
+            b.iter(|| black_box(p_nl.run(Some(&fema), &cfg)).max_lift)
+        });
+        g.bench_function("run_constant_contact", |b| {
+            b.iter(|| black_box(p_c.run(Some(&fema), &cfg)).max_lift)
+        });
+        g.finish();
+    }
 
     let mut g = c.benchmark_group("vehicle_step_parts");
     let x = p_nl.x0;
