@@ -9,18 +9,18 @@ use generator::vehicle::{Prepared, SimpleContact, Vehicle};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Report, not a gate. When this test was written (73b89fd: refitted LMA profile of 6230810, one
-/// patch per fixed tread/flange part of the wheel) the nonlinear contact's own normal forces
-/// (mu = 0, with or without tables, or its patches through [`NormalOnly`]) wandered by up to 5 J
-/// over 10 s on a 108 J disturbance (4.7 %). The contact as merged since (two-point contact of
-/// 2292128: the deepest minimum plus the deepest other minimum behind a barrier, replacing the
-/// fixed split whose force jumped by 28 % where the contact point jumped) drifts by 0.078 J
-/// (0.072 %) with tables, 0.060 J (0.056 %) without, NormalOnly 0.081 J (not bisected; see
-/// `energy_drift_diagnosis_report`). The integrator and the assembly are checked by the gate
-/// below with an exactly conservative contact.
+/// The full nonlinear contact with creep removed (mu = 0), tables on, and its patches' normal
+/// forces alone through [`NormalOnly`]: the total mechanical energy stays within 0.1 % over 10 s
+/// on a 108 J disturbance. History: at 73b89fd (refitted LMA profile, one patch per fixed
+/// tread/flange part of the wheel) the drift was up to 5 J (4.7 %); the two-point contact of
+/// 2292128 (the deepest minimum plus the deepest other minimum behind a barrier, replacing the
+/// fixed split whose force jumped by 28 % where the contact point jumped) brought it to 0.078 J
+/// (0.072 %) with tables, 0.060 J (0.056 %) without, 0.081 J through NormalOnly. The remaining
+/// drift is not from the `delta_N = delta_z cos(delta')` penetration (see
+/// `energy_drift_diagnosis_report`). The gate below checks the integrator and the assembly with an
+/// exactly conservative contact.
 #[test]
-#[ignore = "report: energy drift of the nonlinear contact (not conservative at the 0.1 % level)"]
-fn energy_with_nonlinear_contact_report() {
+fn energy_is_conserved_with_the_nonlinear_contact_without_creep() {
     let c = NonlinearContact::new(&ContactConfig {
         mu: 0.0,
         ..ContactConfig::default()
@@ -32,6 +32,8 @@ fn energy_with_nonlinear_contact_report() {
         "mu = 0: {:.3e} J of {:.3e} J; NormalOnly: {:.3e} J",
         e.0, e.1, n.0
     );
+    assert!(e.0 < 1e-3 * e.1, "nonlinear contact: {} J of {} J", e.0, e.1);
+    assert!(n.0 < 1e-3 * n.1, "normal forces only: {} J of {} J", n.0, n.1);
 }
 
 /// The nonlinear contact (mu = 0) with each patch's normal force rescaled, to find what makes
