@@ -32,8 +32,18 @@ fn energy_is_conserved_with_the_nonlinear_contact_without_creep() {
         "mu = 0: {:.3e} J of {:.3e} J; NormalOnly: {:.3e} J",
         e.0, e.1, n.0
     );
-    assert!(e.0 < 1e-3 * e.1, "nonlinear contact: {} J of {} J", e.0, e.1);
-    assert!(n.0 < 1e-3 * n.1, "normal forces only: {} J of {} J", n.0, n.1);
+    assert!(
+        e.0 < 1e-3 * e.1,
+        "nonlinear contact: {} J of {} J",
+        e.0,
+        e.1
+    );
+    assert!(
+        n.0 < 1e-3 * n.1,
+        "normal forces only: {} J of {} J",
+        n.0,
+        n.1
+    );
 }
 
 /// The nonlinear contact (mu = 0) with each patch's normal force rescaled, to find what makes
