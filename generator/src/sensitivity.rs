@@ -7,7 +7,7 @@
 //! number of censored records, each with its ratio to the reference at the same frequency. The
 //! comparison is written as a CSV, an aligned text table with each run's piecewise-linear rule
 //! for the mean SI_L, and a plot (mean SI_L with the reference's bootstrap band of alpha; the
-//! ratio of alpha to the reference; beta).
+//! change of alpha against the reference in per cent; beta).
 //!
 //! Frequencies are matched exactly (the campaigns' grids are decimal steps written by the same
 //! code); a frequency missing from a run is left empty in that run's columns.
@@ -397,7 +397,8 @@ const COLORS: [(u8, u8, u8); 6] = [
     (148, 103, 189),
 ];
 
-/// The comparison plot: mean SI_L (with the reference's alpha band), alpha / alpha_ref, beta.
+/// The comparison plot: mean SI_L (with the reference's alpha band), alpha / alpha_ref - 1 in
+/// per cent, beta.
 pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError> {
     let color = |k: usize| COLORS[k % COLORS.len()];
     let mut si = Vec::new();
@@ -414,7 +415,10 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
             .collect();
         si.push(Series::new(run.label.clone(), &f, &m).styled(color(k), 2));
         beta.push(Series::new(run.label.clone(), &f, &b).styled(color(k), 2));
-        let (rf, rv): (Vec<f64>, Vec<f64>) = alpha_ratios(reference, run).into_iter().unzip();
+        let (rf, rv): (Vec<f64>, Vec<f64>) = alpha_ratios(reference, run)
+            .into_iter()
+            .map(|(f, r)| (f, 100.0 * (r - 1.0)))
+            .unzip();
         ratio_s.push(Series::new(run.label.clone(), &rf, &rv).styled(color(k), 2));
     }
     let (bf, (lo, hi)): (Vec<f64>, (Vec<f64>, Vec<f64>)) = reference
@@ -437,9 +441,9 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
             series: si,
         },
         Chart {
-            title: "Median alpha relative to the reference".into(),
+            title: "Change of the median alpha against the reference".into(),
             x_label: "bridge frequency f [Hz]".into(),
-            y_label: "alpha / alpha_ref".into(),
+            y_label: "alpha / alpha_ref - 1 [%]".into(),
             log_x: false,
             log_y: false,
             series: ratio_s,
