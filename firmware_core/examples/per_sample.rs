@@ -14,7 +14,7 @@
 //! The table used here is built explicitly (flat α = 0.3 m, β = 0.4): invented values for
 //! measuring cost only.
 use firmware_core::alarm::{DetectorConfig, Levels};
-use firmware_core::table::{Campaign, Entry, FitMethod, SiDefinition, Table};
+use firmware_core::table::{Entry, Table};
 use firmware_core::{BridgeSpec, Config, Evaluator, Mode, DEFAULT_PERIODS};
 use std::hint::black_box;
 
@@ -32,26 +32,7 @@ fn table() -> Table {
             mean_si_l_m: 0.3,
         });
     }
-    Table {
-        definition: SiDefinition::REFERENCE,
-        vehicle: heapless::String::try_from("bench").unwrap_or_default(),
-        track: heapless::String::try_from("bench").unwrap_or_default(),
-        speed_kmh: 300.0,
-        wheel_lift_m: 0.028,
-        campaign: Campaign {
-            ground_set: heapless::String::try_from("bench").unwrap_or_default(),
-            components: 1,
-            bridge_damping: 0.05,
-            pga_start_mps2: 1.0,
-            pga_step_mps2: 0.1,
-            pga_cap_mps2: 20.0,
-            bisection_steps: 0,
-            dt_s: 1e-4,
-            fit: FitMethod::Moments,
-        },
-        records_sha256: [0; 32],
-        entries,
-    }
+    Table::invented(entries)
 }
 
 fn config<const B: usize>(mode: Mode, trigger: f64) -> Config<B> {

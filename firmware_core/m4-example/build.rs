@@ -9,7 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use firmware_core::heapless;
-use firmware_core::table::{Campaign, Entry, FitMethod, SiDefinition, Table, MAX_TABLE_BYTES};
+use firmware_core::table::{Entry, Table, MAX_TABLE_BYTES};
 
 fn test_table() -> Vec<u8> {
     let mut entries = heapless::Vec::new();
@@ -25,27 +25,7 @@ fn test_table() -> Vec<u8> {
             mean_si_l_m: alpha as f32,
         });
     }
-    let name = || heapless::String::try_from("TEST-invented").unwrap_or_default();
-    let t = Table {
-        definition: SiDefinition::REFERENCE,
-        vehicle: name(),
-        track: name(),
-        speed_kmh: 300.0,
-        wheel_lift_m: 0.028,
-        campaign: Campaign {
-            ground_set: name(),
-            components: 1,
-            bridge_damping: 0.05,
-            pga_start_mps2: 1.0,
-            pga_step_mps2: 0.1,
-            pga_cap_mps2: 20.0,
-            bisection_steps: 0,
-            dt_s: 1e-4,
-            fit: FitMethod::Moments,
-        },
-        records_sha256: [0; 32],
-        entries,
-    };
+    let t = Table::invented(entries);
     let mut buf = [0u8; MAX_TABLE_BYTES];
     let n = t.encode(&mut buf).expect("valid test table");
     buf[..n].to_vec()

@@ -457,7 +457,7 @@ mod tests {
     use super::*;
     use crate::oscillator::{ExactCoefficients, ReferenceSdof};
     use crate::spectrum::{grid_period, trapezoid_weight, DEFAULT_PERIODS, SI_DAMPING};
-    use crate::table::{Campaign, Entry, FitMethod, SiDefinition};
+    use crate::table::Entry;
     use core::f64::consts::PI;
     extern crate std;
     use std::vec::Vec;
@@ -488,26 +488,7 @@ mod tests {
                 })
                 .unwrap();
         }
-        Table {
-            definition: SiDefinition::REFERENCE,
-            vehicle: heapless::String::try_from("test").unwrap(),
-            track: heapless::String::try_from("test").unwrap(),
-            speed_kmh: 300.0,
-            wheel_lift_m: 0.028,
-            campaign: Campaign {
-                ground_set: heapless::String::try_from("test").unwrap(),
-                components: 1,
-                bridge_damping: 0.05,
-                pga_start_mps2: 1.0,
-                pga_step_mps2: 0.1,
-                pga_cap_mps2: 20.0,
-                bisection_steps: 0,
-                dt_s: 1e-4,
-                fit: FitMethod::Moments,
-            },
-            records_sha256: [0; 32],
-            entries,
-        }
+        Table::invented(entries)
     }
 
     fn config<const B: usize>(mode: Mode, bridges: [BridgeSpec; B]) -> Config<B> {

@@ -169,7 +169,39 @@ pub struct Table {
     pub entries: Vec<Entry, MAX_ENTRIES>,
 }
 
+/// Name of the vehicle, track and ground set of [`Table::invented`].
+pub const INVENTED_NAME: &str = "TEST-invented";
+
 impl Table {
+    /// A table with the given entries under an invented header, for tests, examples and bench
+    /// devices: vehicle, track and ground set [`INVENTED_NAME`], 300 km/h, 28 mm wheel lift,
+    /// one component, 5 % bridge damping, IDA 1.0 + 0.1 m/s² steps capped at 20 m/s², no
+    /// bisection, dt 1e-4 s, moment fit, record hash all zero. The entries are the caller's
+    /// (invented) values, never results.
+    pub fn invented(entries: Vec<Entry, MAX_ENTRIES>) -> Table {
+        let name = || String::try_from(INVENTED_NAME).unwrap_or_default();
+        Table {
+            definition: SiDefinition::REFERENCE,
+            vehicle: name(),
+            track: name(),
+            speed_kmh: 300.0,
+            wheel_lift_m: 0.028,
+            campaign: Campaign {
+                ground_set: name(),
+                components: 1,
+                bridge_damping: 0.05,
+                pga_start_mps2: 1.0,
+                pga_step_mps2: 0.1,
+                pga_cap_mps2: 20.0,
+                bisection_steps: 0,
+                dt_s: 1e-4,
+                fit: FitMethod::Moments,
+            },
+            records_sha256: [0; 32],
+            entries,
+        }
+    }
+
     /// Checks definition and entries (the checks [`Table::decode`] applies after the CRC).
     pub fn validate(&self) -> Result<(), Error> {
         if self.definition != SiDefinition::REFERENCE {

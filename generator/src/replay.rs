@@ -636,7 +636,7 @@ mod tests {
     /// frequency), small enough that a built-in suite motion crosses both levels.
     fn invented_table() -> Table {
         use firmware_core::heapless;
-        use firmware_core::table::{Campaign, Entry, FitMethod, SiDefinition};
+        use firmware_core::table::{Entry, Table};
         let mut entries = heapless::Vec::new();
         for f in [0.5f32, 5.0] {
             entries
@@ -650,27 +650,7 @@ mod tests {
                 })
                 .unwrap();
         }
-        let name = || heapless::String::try_from("TEST-invented").unwrap();
-        Table {
-            definition: SiDefinition::REFERENCE,
-            vehicle: name(),
-            track: name(),
-            speed_kmh: 300.0,
-            wheel_lift_m: 0.028,
-            campaign: Campaign {
-                ground_set: name(),
-                components: 1,
-                bridge_damping: 0.05,
-                pga_start_mps2: 1.0,
-                pga_step_mps2: 0.1,
-                pga_cap_mps2: 20.0,
-                bisection_steps: 0,
-                dt_s: 1e-4,
-                fit: FitMethod::Moments,
-            },
-            records_sha256: [0; 32],
-            entries,
-        }
+        Table::invented(entries)
     }
 
     #[test]

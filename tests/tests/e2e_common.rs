@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use firmware_core::spectrum::{grid_period, trapezoid_weight, SI_DAMPING};
-use firmware_core::table::{Campaign, Entry, FitMethod, SiDefinition, Table};
+use firmware_core::table::{Entry, Table};
 use firmware_core::DEFAULT_PERIODS;
 use generator::spectra::NjCoefficients;
 
@@ -110,27 +110,7 @@ pub fn table() -> (Table, bool) {
             })
             .unwrap();
     }
-    let name = || firmware_core::heapless::String::try_from("TEST-invented").unwrap();
-    let t = Table {
-        definition: SiDefinition::REFERENCE,
-        vehicle: name(),
-        track: name(),
-        speed_kmh: 300.0,
-        wheel_lift_m: 0.028,
-        campaign: Campaign {
-            ground_set: name(),
-            components: 1,
-            bridge_damping: 0.05,
-            pga_start_mps2: 1.0,
-            pga_step_mps2: 0.1,
-            pga_cap_mps2: 20.0,
-            bisection_steps: 0,
-            dt_s: 1e-4,
-            fit: FitMethod::Moments,
-        },
-        records_sha256: [0; 32],
-        entries,
-    };
+    let t = Table::invented(entries);
     (t, false)
 }
 

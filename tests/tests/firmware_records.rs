@@ -13,7 +13,7 @@ use firmware_core::spectrum::{
     grid_period, reference_si, trapezoid_weight, GRID_REL_BOUND, SI_DAMPING,
     SI_FIXED_POINT_REL_BOUND,
 };
-use firmware_core::table::{Campaign, Entry, FitMethod, SiDefinition, Table};
+use firmware_core::table::{Entry, Table};
 use firmware_core::{normal_cdf, BridgeSpec, Config, Evaluator, Message, Mode, DEFAULT_PERIODS};
 
 const N: usize = DEFAULT_PERIODS;
@@ -100,26 +100,10 @@ fn test_table() -> Table {
             })
             .unwrap();
     }
-    Table {
-        definition: SiDefinition::REFERENCE,
-        vehicle: firmware_core::heapless::String::try_from("test").unwrap(),
-        track: firmware_core::heapless::String::try_from("test").unwrap(),
-        speed_kmh: 300.0,
-        wheel_lift_m: 0.028,
-        campaign: Campaign {
-            ground_set: firmware_core::heapless::String::try_from("test").unwrap(),
-            components: 2,
-            bridge_damping: 0.05,
-            pga_start_mps2: 1.0,
-            pga_step_mps2: 0.1,
-            pga_cap_mps2: 20.0,
-            bisection_steps: 0,
-            dt_s: 1e-4,
-            fit: FitMethod::Moments,
-        },
-        records_sha256: [0; 32],
-        entries,
-    }
+    let mut t = Table::invented(entries);
+    // both horizontal components of each record are streamed
+    t.campaign.components = 2;
+    t
 }
 
 fn config<const B: usize>(rate_hz: f64, mode: Mode, freqs: [f64; B]) -> Config<B> {

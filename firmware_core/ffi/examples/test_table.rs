@@ -9,7 +9,7 @@
 //! Invented values: ln α(f) = ln(0.25 + 0.04 f) m, β = 0.35 at f = 0.5..5.0 Hz step 0.25 Hz;
 //! vehicle and track names `TEST-invented`, record hash all zero.
 use firmware_core::heapless;
-use firmware_core::table::{Campaign, Entry, FitMethod, SiDefinition, Table, MAX_TABLE_BYTES};
+use firmware_core::table::{Entry, Table, MAX_TABLE_BYTES};
 
 fn main() {
     let path = std::env::args()
@@ -30,27 +30,7 @@ fn main() {
             })
             .expect("19 entries fit");
     }
-    let name = || heapless::String::try_from("TEST-invented").expect("fits");
-    let t = Table {
-        definition: SiDefinition::REFERENCE,
-        vehicle: name(),
-        track: name(),
-        speed_kmh: 300.0,
-        wheel_lift_m: 0.028,
-        campaign: Campaign {
-            ground_set: name(),
-            components: 1,
-            bridge_damping: 0.05,
-            pga_start_mps2: 1.0,
-            pga_step_mps2: 0.1,
-            pga_cap_mps2: 20.0,
-            bisection_steps: 0,
-            dt_s: 1e-4,
-            fit: FitMethod::Moments,
-        },
-        records_sha256: [0; 32],
-        entries,
-    };
+    let t = Table::invented(entries);
     let mut buf = [0u8; MAX_TABLE_BYTES];
     let n = t.encode(&mut buf).expect("valid table");
     if let Some(dir) = std::path::Path::new(&path).parent() {

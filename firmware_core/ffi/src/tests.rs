@@ -3,7 +3,7 @@
 
 use super::*;
 use firmware_core::heapless;
-use firmware_core::table::{Campaign, Entry, FitMethod, SiDefinition, MAX_TABLE_BYTES};
+use firmware_core::table::{Entry, Table, MAX_TABLE_BYTES};
 
 /// A test table built here with invented α = 0.3 m, β = 0.4 (exercises the code only).
 fn table_bytes() -> Vec<u8> {
@@ -20,26 +20,7 @@ fn table_bytes() -> Vec<u8> {
             })
             .unwrap();
     }
-    let t = Table {
-        definition: SiDefinition::REFERENCE,
-        vehicle: heapless::String::try_from("test").unwrap(),
-        track: heapless::String::try_from("test").unwrap(),
-        speed_kmh: 300.0,
-        wheel_lift_m: 0.028,
-        campaign: Campaign {
-            ground_set: heapless::String::try_from("test").unwrap(),
-            components: 1,
-            bridge_damping: 0.05,
-            pga_start_mps2: 1.0,
-            pga_step_mps2: 0.1,
-            pga_cap_mps2: 20.0,
-            bisection_steps: 0,
-            dt_s: 1e-4,
-            fit: FitMethod::Moments,
-        },
-        records_sha256: [0; 32],
-        entries,
-    };
+    let t = Table::invented(entries);
     let mut buf = [0u8; MAX_TABLE_BYTES];
     let n = t.encode(&mut buf).unwrap();
     buf[..n].to_vec()

@@ -12,7 +12,7 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use firmware_core::alarm::{DetectorConfig, Levels};
 use firmware_core::heapless;
-use firmware_core::table::{Campaign, Entry, FitMethod, SiDefinition, Table};
+use firmware_core::table::{Entry, Table};
 use firmware_core::{BridgeSpec, Config, DeckEvaluator, Mode};
 use panic_semihosting as _;
 
@@ -31,26 +31,7 @@ fn table() -> Table {
             mean_si_l_m: 0.3,
         });
     }
-    Table {
-        definition: SiDefinition::REFERENCE,
-        vehicle: heapless::String::new(),
-        track: heapless::String::new(),
-        speed_kmh: 300.0,
-        wheel_lift_m: 0.028,
-        campaign: Campaign {
-            ground_set: heapless::String::new(),
-            components: 1,
-            bridge_damping: 0.05,
-            pga_start_mps2: 1.0,
-            pga_step_mps2: 0.1,
-            pga_cap_mps2: 20.0,
-            bisection_steps: 0,
-            dt_s: 1e-4,
-            fit: FitMethod::Moments,
-        },
-        records_sha256: [0; 32],
-        entries,
-    }
+    Table::invented(entries)
 }
 
 fn config(trigger: f64) -> Config<1> {
