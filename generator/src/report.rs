@@ -7,7 +7,8 @@ use crate::fragility::{fit_piecewise_linear, PiecewiseLinear};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-fn opt(v: Option<f64>) -> String {
+/// An optional number as CSV text (empty when absent).
+pub(crate) fn opt(v: Option<f64>) -> String {
     v.map(|x| x.to_string()).unwrap_or_default()
 }
 
@@ -113,11 +114,12 @@ pub fn cv_ranking_text(stats: &[FrequencyStats]) -> String {
     s
 }
 
+/// Header of [`fragility_csv`] (read back by [`crate::sensitivity`]).
+pub const FRAGILITY_CSV_HEADER: &str = "freq_hz,n_records,n_censored,n_non_monotonic,n_diverged,mean_si_l_m,ln_alpha,beta,alpha_m,mle_ln_alpha,mle_beta,boot_ln_alpha_lo,boot_ln_alpha_hi,boot_beta_lo,boot_beta_hi,boot_level";
+
 /// The fragility per frequency: moment fit (baked), MLE, bootstrap bands, counts.
 pub fn fragility_csv(stats: &[FrequencyStats]) -> String {
-    let mut s = String::from(
-        "freq_hz,n_records,n_censored,n_non_monotonic,n_diverged,mean_si_l_m,ln_alpha,beta,alpha_m,mle_ln_alpha,mle_beta,boot_ln_alpha_lo,boot_ln_alpha_hi,boot_beta_lo,boot_beta_hi,boot_level\n",
-    );
+    let mut s = format!("{FRAGILITY_CSV_HEADER}\n");
     for st in stats {
         let (la, b, a) = st
             .moments

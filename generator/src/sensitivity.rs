@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 
 use crate::fragility::{fit_piecewise_linear, PiecewiseLinear};
 use crate::plots::{grid_charts, Chart, PlotError, Series};
+use crate::report::opt;
 
 /// Why a comparison could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -231,21 +232,18 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     }
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| x.to_string()).unwrap_or_default()
-}
-
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
 /// Ratio of `run`'s alpha to the reference's at each frequency the two share.
 pub fn alpha_ratios(reference: &Run, run: &Run) -> Vec<(f64, f64)> {
-    frequencies(std::slice::from_ref(reference))
-        .into_iter()
-        .filter_map(|f| {
-            let r = ratio(row_at(run, f)?.alpha, row_at(reference, f)?.alpha)?;
-            Some((f, r))
+    reference
+        .rows
+        .iter()
+        .filter_map(|r0| {
+            let r = ratio(row_at(run, r0.freq_hz)?.alpha, r0.alpha)?;
+            Some((r0.freq_hz, r))
         })
         .collect()
 }
@@ -484,7 +482,7 @@ pub fn compare(specs: &[(String, PathBuf)], out: &Path) -> Result<String, Sensit
 mod tests {
     use super::*;
 
-    const HEADER: &str = "freq_hz,n_records,n_censored,n_non_monotonic,n_diverged,mean_si_l_m,ln_alpha,beta,alpha_m,mle_ln_alpha,mle_beta,boot_ln_alpha_lo,boot_ln_alpha_hi,boot_beta_lo,boot_beta_hi,boot_level";
+    use crate::report::FRAGILITY_CSV_HEADER as HEADER;
 
     fn csv(rows: &[(f64, usize, f64, f64, f64)]) -> String {
         let mut s = format!("{HEADER}\n");

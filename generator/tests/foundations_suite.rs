@@ -45,13 +45,9 @@ fn names() -> Vec<String> {
     n
 }
 
-/// Quantile p of a sample, linear interpolation between order statistics (Hyndman-Fan 7).
+/// Quantile p of a sample (Hyndman-Fan type 7, the crate's own `stats::percentile`).
 fn quantile(v: &[f64], p: f64) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(|a, b| a.total_cmp(b));
-    let h = (s.len() - 1) as f64 * p;
-    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
-    s[lo] + (h - lo as f64) * (s[hi] - s[lo])
+    generator::stats::percentile(v, p)
 }
 
 #[test]

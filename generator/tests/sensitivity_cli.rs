@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const HEADER: &str = "freq_hz,n_records,n_censored,n_non_monotonic,n_diverged,mean_si_l_m,ln_alpha,beta,alpha_m,mle_ln_alpha,mle_beta,boot_ln_alpha_lo,boot_ln_alpha_hi,boot_beta_lo,boot_beta_hi,boot_level";
+use generator::report::FRAGILITY_CSV_HEADER as HEADER;
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("compare-{}-{name}", std::process::id()));
