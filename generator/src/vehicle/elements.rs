@@ -233,7 +233,7 @@ impl Element {
         (d, dv)
     }
 
-    /// [`Element::apply`] on a padded force vector (index masked; same operations, same bits).
+    /// Adds `-F G` to the padded generalised forces `q` (index masked, so no bounds checks).
     #[inline(always)]
     pub fn apply_padded(&self, f: f64, q: &mut [f64; PAD]) {
         let n = self.n.min(MAX_G);
@@ -266,14 +266,6 @@ impl Element {
                     0.0
                 }
             }
-        }
-    }
-
-    /// Adds `-F G` to the generalised forces `q`.
-    #[inline]
-    pub fn apply(&self, f: f64, q: &mut [f64]) {
-        for i in 0..self.n {
-            q[self.idx[i] as usize] -= f * self.g[i];
         }
     }
 
