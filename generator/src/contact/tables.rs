@@ -108,6 +108,22 @@ pub const NEAR: f64 = 2e-4;
 /// Gap above which a node's part is taken to have no rail beneath it (m).
 pub const FAR_GAP: f64 = 0.5;
 
+/// What [`ContactTable::lookup`] needs to know of the four nodes of a cell before it chooses
+/// its candidates, computed once when the tables are built (it depends on the nodes only).
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    /// Smallest gap of the nodes' valid slots (infinite if none).
+    gmin: f64,
+    /// Smallest gap of the non-primary slot over the nodes with two valid slots (infinite if
+    /// none): `Q_z + sec_min < WINDOW` is the test of any node's secondary slot.
+    sec_min: f64,
+    /// Every node has a valid slot, their primary contact points lie within CLUSTER of each
+    /// other and none is steep: one candidate suffices unless a secondary slot is in reach.
+    simple: bool,
+    /// Each node's primary slot (0 or 1).
+    prim: [u8; 4],
+}
+
 /// The contact tables of one configuration.
 #[derive(Debug, Clone)]
 pub struct ContactTable {
@@ -116,6 +132,41 @@ pub struct ContactTable {
     inv_dy: f64,
     inv_dp: f64,
     nodes: Vec<[Patch; 2]>,
+    /// Per cell, at the index of its lower-left node (the last row and column are unused).
+    cells: Vec<Cell>,
+}
+
+/// The summary of the cell whose nodes are `nodes` (lower-left, right, up, up-right).
+fn cell_of(nodes: [&[Patch; 2]; 4]) -> Cell {
+    let mut gmin = f64::INFINITY;
+    let mut sec_min = f64::INFINITY;
+    let mut prim = [0u8; 4];
+    let mut all_prim = true;
+    let (mut smin, mut smax, mut tmax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for (c, n) in nodes.iter().enumerate() {
+        let (v0, v1) = (n[0][f::VALID] >= 0.5, n[1][f::VALID] >= 0.5);
+        let j = usize::from(v1 && (!v0 || n[1][f::GAP] < n[0][f::GAP]));
+        prim[c] = j as u8;
+        if v0 {
+            gmin = gmin.min(n[0][f::GAP]);
+        }
+        if v1 {
+            gmin = gmin.min(n[1][f::GAP]);
+        }
+        all_prim &= v0 || v1;
+        if v0 && v1 {
+            sec_min = sec_min.min(n[1 - j][f::GAP]);
+        }
+        smin = smin.min(n[j][f::S]);
+        smax = smax.max(n[j][f::S]);
+        tmax = tmax.max(n[j][f::T].abs());
+    }
+    Cell {
+        gmin,
+        sec_min,
+        simple: all_prim && smax - smin < CLUSTER && tmax < STEEP,
+        prim,
+    }
 }
 
 impl ContactTable {
@@ -137,11 +188,27 @@ impl ContactTable {
                 [pb.patch(&raw[0]), pb.patch(&raw[1])]
             })
             .collect();
+        let cells = (0..grid.np * grid.ny)
+            .map(|k| {
+                let (ip, iy) = (k / grid.ny, k % grid.ny);
+                if ip + 1 >= grid.np || iy + 1 >= grid.ny {
+                    let n = &nodes[k];
+                    return cell_of([n, n, n, n]);
+                }
+                cell_of([
+                    &nodes[k],
+                    &nodes[k + 1],
+                    &nodes[k + grid.ny],
+                    &nodes[k + grid.ny + 1],
+                ])
+            })
+            .collect();
         ContactTable {
             grid,
             inv_dy: 1.0 / grid.dy,
             inv_dp: 1.0 / grid.dp,
             nodes,
+            cells,
         }
     }
 
@@ -195,30 +262,12 @@ impl ContactTable {
         let rail = &geom.rail.samples;
         out[1][f::VALID] = 0.0;
         out[1][f::GAP] = 1.0;
-        // far from contact: interpolated node gaps (they only enter min_gap)
-        let mut gmin = f64::INFINITY;
-        // per node: its deepest valid slot (primary); the other one matters only within WINDOW
-        // of contact
-        let mut prim = [0usize; 4];
-        let mut all_prim = true;
-        let mut secondary = false;
-        let (mut smin, mut smax, mut tmax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-        for (c, n) in nodes.iter().enumerate() {
-            let (v0, v1) = (n[0][f::VALID] >= 0.5, n[1][f::VALID] >= 0.5);
-            let j = usize::from(v1 && (!v0 || n[1][f::GAP] < n[0][f::GAP]));
-            prim[c] = j;
-            if v0 {
-                gmin = gmin.min(n[0][f::GAP]);
-            }
-            if v1 {
-                gmin = gmin.min(n[1][f::GAP]);
-            }
-            all_prim &= v0 || v1;
-            secondary |= v0 && v1 && qz + n[1 - j][f::GAP] < WINDOW;
-            smin = smin.min(n[j][f::S]);
-            smax = smax.max(n[j][f::S]);
-            tmax = tmax.max(n[j][f::T].abs());
-        }
+        // the cell's summary; `Q_z + min(g) = min(Q_z + g)` (rounding is monotonic), so its
+        // tests are those of every node's gaps
+        let cell = &self.cells[k];
+        let gmin = cell.gmin;
+        let prim = cell.prim.map(usize::from);
+        let secondary = qz + cell.sec_min < WINDOW;
         if !(qz + gmin <= SKIP) {
             out[0] = nodes[0][0];
             let wv: f64 = (0..4).map(|c| w[c] * nodes[c][0][f::VALID]).sum();
@@ -229,7 +278,7 @@ impl ContactTable {
         // candidates (corner, slot) and their exact gaps
         let mut cand = [(0.0f64, 0.0f64, 0.0f64, 0usize, 0usize); 8];
         let mut nc = 0;
-        if all_prim && !secondary && smax - smin < CLUSTER && tmax < STEEP {
+        if cell.simple && !secondary {
             let mut kbest = 0;
             for c in 1..4 {
                 if w[c] > w[kbest] {
@@ -287,7 +336,8 @@ impl ContactTable {
         };
         let mut b = usize::MAX;
         let mut tried = [false; 8];
-        for _ in 0..3 {
+        // (a single candidate has no second patch)
+        for _ in 0..if nc > 1 { 3 } else { 0 } {
             let mut next = usize::MAX;
             for i in 0..nc {
                 if !tried[i]
@@ -307,7 +357,24 @@ impl ContactTable {
             }
         }
         let fill = |i: usize, o: &mut Patch| {
-            *o = nodes[cand[i].3][cand[i].4];
+            // the node's record, field by field (GAP, QY, QZ, SIN, COS and VALID are set
+            // below): inline moves instead of a call to copy the whole record
+            let src = nodes[cand[i].3][cand[i].4];
+            for k in [
+                f::T,
+                f::S,
+                f::RAD,
+                f::XARM,
+                f::INVG,
+                f::K11,
+                f::K22,
+                f::K23,
+                f::K33,
+                f::AB,
+                f::SBAR,
+            ] {
+                o[k] = src[k];
+            }
             let (mut best, mut bq) = (cand[i].0, (cand[i].1, cand[i].2));
             // steep patch in or near contact: one parabolic step in s
             if o[f::T].abs() > STEEP && qz + best < NEAR {
@@ -365,8 +432,82 @@ impl ContactTable {
         true
     }
 
-    /// Memory held by the nodes (bytes).
+    /// Memory held by the nodes and cell summaries (bytes).
     pub fn bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<[Patch; 2]>()
+            + self.cells.len() * std::mem::size_of::<Cell>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{ContactConfig, NonlinearContact};
+
+    /// The cell summaries decide as the four nodes' own tests would (written out node by node
+    /// here, as `lookup` did before the summaries): same smallest gap, primary slots, one-
+    /// candidate condition, and the same secondary-slot test at heights around each node's
+    /// threshold.
+    #[test]
+    fn cell_summaries_decide_as_the_nodes() {
+        let model = NonlinearContact::new(&ContactConfig::default()).unwrap();
+        let t = model.table().unwrap();
+        let g = t.grid;
+        let (mut checked, mut with_secondary, mut simple) = (0, 0, 0);
+        for ip in 0..g.np - 1 {
+            for iy in 0..g.ny - 1 {
+                let k = ip * g.ny + iy;
+                let nodes = [
+                    &t.nodes[k],
+                    &t.nodes[k + 1],
+                    &t.nodes[k + g.ny],
+                    &t.nodes[k + g.ny + 1],
+                ];
+                let cell = &t.cells[k];
+                let mut gmin = f64::INFINITY;
+                let mut all_prim = true;
+                let (mut smin, mut smax, mut tmax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+                let mut thresholds = vec![0.0, -1e-3, 1e-3];
+                for (c, n) in nodes.iter().enumerate() {
+                    let (v0, v1) = (n[0][f::VALID] >= 0.5, n[1][f::VALID] >= 0.5);
+                    let j = usize::from(v1 && (!v0 || n[1][f::GAP] < n[0][f::GAP]));
+                    assert_eq!(usize::from(cell.prim[c]), j, "cell {k} node {c}");
+                    for (v, slot) in [(v0, 0), (v1, 1)] {
+                        if v {
+                            gmin = gmin.min(n[slot][f::GAP]);
+                        }
+                    }
+                    all_prim &= v0 || v1;
+                    smin = smin.min(n[j][f::S]);
+                    smax = smax.max(n[j][f::S]);
+                    tmax = tmax.max(n[j][f::T].abs());
+                    if v0 && v1 {
+                        let q = WINDOW - n[1 - j][f::GAP];
+                        thresholds.extend([q, q * (1.0 + 1e-15), q * (1.0 - 1e-15)]);
+                    }
+                }
+                assert_eq!(cell.gmin.to_bits(), gmin.to_bits(), "cell {k}");
+                let one = all_prim && smax - smin < CLUSTER && tmax < STEEP;
+                assert_eq!(cell.simple, one, "cell {k}");
+                simple += usize::from(one);
+                for qz in thresholds {
+                    let mut secondary = false;
+                    for n in nodes {
+                        let (v0, v1) = (n[0][f::VALID] >= 0.5, n[1][f::VALID] >= 0.5);
+                        let j = usize::from(v1 && (!v0 || n[1][f::GAP] < n[0][f::GAP]));
+                        secondary |= v0 && v1 && qz + n[1 - j][f::GAP] < WINDOW;
+                    }
+                    assert_eq!(qz + cell.sec_min < WINDOW, secondary, "cell {k} qz {qz}");
+                    with_secondary += usize::from(secondary);
+                    checked += 1;
+                }
+            }
+        }
+        // the grid holds both kinds of cell, and secondary slots in reach
+        assert!(
+            simple > 1000 && simple < (g.np - 1) * (g.ny - 1),
+            "{simple}"
+        );
+        assert!(with_secondary > 100, "{with_secondary} of {checked}");
     }
 }
