@@ -8,9 +8,9 @@
 //! and it skips with a notice when that file is absent.
 
 mod common;
+use common::generator;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use generator::assess::{self, AssessError, BridgeInput, BridgeSpec, Verdict};
 use generator::bake::{self, BakedTable, TableHeader};
@@ -438,18 +438,6 @@ fn a_line_is_sorted_by_p_f_and_plotted() {
         Err(AssessError::Plot(_))
     ));
     let _ = std::fs::remove_dir_all(&dir);
-}
-
-fn generator(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_generator"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

@@ -1,18 +1,7 @@
 //! The `generator` binary: outputs and error chains of the foundation commands.
 
-use std::process::Command;
-
-fn generator(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_generator"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::generator;
 
 #[test]
 fn bridge_command_gives_2_9_hz_at_20_m() {

@@ -1,7 +1,9 @@
 //! `generator compare`: the sensitivity comparison of campaign folders, end to end.
 
+mod common;
+use common::generator;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use generator::report::FRAGILITY_CSV_HEADER as HEADER;
 
@@ -27,18 +29,6 @@ fn campaign(dir: &Path, alpha: impl Fn(f64) -> f64) {
         ));
     }
     std::fs::write(dir.join("fragility.csv"), s).unwrap();
-}
-
-fn generator(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_generator"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

@@ -1,6 +1,9 @@
 //! Helpers shared by the workspace tests: locating `../shared` and skipping politely without it.
 use std::path::PathBuf;
 
+use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::{BridgeSpec, Config, Mode};
+
 /// The `shared/` folder beside the checkout, if present.
 ///
 /// In CI (`CI=true`) a missing folder is a hard failure; elsewhere it returns `None`
@@ -21,4 +24,39 @@ pub fn shared_dir() -> Option<PathBuf> {
     }
     eprintln!("notice: ../shared not found; skipping a test that needs the real records");
     None
+}
+
+/// The firmware configuration of the record-replay tests: bridges of 5 % damping at `freqs`,
+/// caution at p_f 0.1 and stop at 0.5, and a detector that opens an event at the first count
+/// (`lsb_mps2`), never closes it within a record and has no stuck-sensor check; the offset
+/// tracker accepts offsets up to `offset_limit_mps2`.
+pub fn replay_config<const B: usize>(
+    rate_hz: f64,
+    mode: Mode,
+    freqs: [f64; B],
+    lsb_mps2: f64,
+    full_scale_counts: i32,
+    offset_limit_mps2: f64,
+) -> Config<B> {
+    Config {
+        rate_hz,
+        lsb_mps2,
+        full_scale_counts,
+        mode,
+        bridges: freqs.map(|f| BridgeSpec {
+            freq_hz: f,
+            damping: 0.05,
+        }),
+        levels: Levels {
+            caution_pf: 0.1,
+            stop_pf: 0.5,
+        },
+        detector: DetectorConfig {
+            trigger_mps2: lsb_mps2,
+            quiet_s: 1e5,
+            stuck_s: 0.0,
+            offset_limit_mps2,
+            offset_tau_s: 30.0,
+        },
+    }
 }

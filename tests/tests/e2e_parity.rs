@@ -16,10 +16,9 @@
 //! ground-mode test (evaluator and `firmware_records`); p_f within `φ(0) ln(1 + bound) / β +
 //! PF_ABS_BOUND` (the slope of Φ is at most φ(0) = 0.3989).
 
-use firmware_core::alarm::{DetectorConfig, Levels};
 use firmware_core::fragility::PF_ABS_BOUND;
 use firmware_core::spectrum::{GRID_REL_BOUND, SI_FIXED_POINT_REL_BOUND};
-use firmware_core::{BridgeSpec, Config, Evaluator, Mode, DEFAULT_PERIODS};
+use firmware_core::{Config, Evaluator, Mode, DEFAULT_PERIODS};
 use generator::bridge::{deck_motion, Sdof};
 use generator::spectra;
 
@@ -33,28 +32,7 @@ const GROUND_FIXED_POINT_REL_BOUND: f64 = 2e-3;
 const PHI0: f64 = 0.398_942_280_401_432_7;
 
 fn config<const B: usize>(rate_hz: f64, mode: Mode, freqs: [f64; B]) -> Config<B> {
-    Config {
-        rate_hz,
-        lsb_mps2: LSB,
-        full_scale_counts: FULL_SCALE,
-        mode,
-        bridges: freqs.map(|f| BridgeSpec {
-            freq_hz: f,
-            damping: 0.05,
-        }),
-        levels: Levels {
-            caution_pf: 0.1,
-            stop_pf: 0.5,
-        },
-        // an event from the first non-zero count, no end within a record, no stuck check
-        detector: DetectorConfig {
-            trigger_mps2: LSB,
-            quiet_s: 1e5,
-            stuck_s: 0.0,
-            offset_limit_mps2: 10.0,
-            offset_tau_s: 30.0,
-        },
-    }
+    workspace_tests::replay_config(rate_hz, mode, freqs, LSB, FULL_SCALE, 10.0)
 }
 
 fn counts(acc: &[f64]) -> Vec<i32> {

@@ -7,14 +7,13 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use firmware_core::alarm::{DetectorConfig, Levels};
 use firmware_core::oscillator::{ExactCoefficients, ReferenceSdof};
 use firmware_core::spectrum::{
     grid_period, reference_si, trapezoid_weight, GRID_REL_BOUND, SI_DAMPING,
     SI_FIXED_POINT_REL_BOUND,
 };
 use firmware_core::table::{Entry, Table};
-use firmware_core::{normal_cdf, BridgeSpec, Config, Evaluator, Message, Mode, DEFAULT_PERIODS};
+use firmware_core::{normal_cdf, Config, Evaluator, Message, Mode, DEFAULT_PERIODS};
 
 const N: usize = DEFAULT_PERIODS;
 /// Sensor model for the parity tests: 20-bit counts, 1e-4 m/s² per count (±52 m/s²).
@@ -107,28 +106,7 @@ fn test_table() -> Table {
 }
 
 fn config<const B: usize>(rate_hz: f64, mode: Mode, freqs: [f64; B]) -> Config<B> {
-    Config {
-        rate_hz,
-        lsb_mps2: LSB,
-        full_scale_counts: FULL_SCALE,
-        mode,
-        bridges: freqs.map(|f| BridgeSpec {
-            freq_hz: f,
-            damping: 0.05,
-        }),
-        levels: Levels {
-            caution_pf: 0.1,
-            stop_pf: 0.5,
-        },
-        detector: DetectorConfig {
-            // an event from the first sample above 1 count, and no end within a record
-            trigger_mps2: LSB,
-            quiet_s: 1e5,
-            stuck_s: 0.0,
-            offset_limit_mps2: 1.0,
-            offset_tau_s: 30.0,
-        },
-    }
+    workspace_tests::replay_config(rate_hz, mode, freqs, LSB, FULL_SCALE, 1.0)
 }
 
 /// Pushes every sample, draining the message queue as a device would after each sample, and

@@ -1,6 +1,7 @@
 //! Helpers shared by the generator's integration tests (`mod common;` in each test file).
 
 use std::path::PathBuf;
+use std::process::Command;
 
 /// The `shared/` folder beside the workspace (real records and digitised profiles).
 ///
@@ -23,4 +24,18 @@ pub fn shared_dir(what: &str) -> Option<PathBuf> {
     }
     eprintln!("notice: ../shared not found; skipping a test that needs {what}");
     None
+}
+
+/// Runs the `generator` binary with `args`: (success, stdout, stderr).
+#[allow(dead_code)]
+pub fn generator(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_generator"))
+        .args(args)
+        .output()
+        .expect("binary runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
