@@ -41,8 +41,22 @@
 //! larger (73-76 % from the constant-contact runs: its table lookups and branches run at a lower
 //! instruction rate than the suspension's straight-line loops). On an unloaded core the earlier
 //! measurement (contact at 39fb3d4) was run_nonlinear 56.5 ms per 3 s (real-time factor 53).
-//! The target of 100 is not met: it would need the contact at under half its cost per wheel,
-//! which the bit-exact changes do not reach.
+//!
+//! Per-cell summaries of the contact tables (80f6977, bit-identical: `perf_check` output
+//! unchanged): instructions per step over the whole run (FEMA 1, PGA 2, 2 Hz, 32 s, 319,800
+//! steps) 22 035 -> 19 716 (-10.5 %), contact 12 210 -> 9 890 (1 526 -> 1 236 per wheel),
+//! suspension elements about 5 250 and the rest about 4 580 unchanged. Wall time, the two
+//! builds alternated three times on the same FEMA run with the other core busy: 0.591-0.603 s ->
+//! 0.538-0.546 s (-9 %). This bench afterwards (one core busy): FEMA 1 best of 3 0.530 s
+//! (real-time factor 60.3), criterion mean 535 ms (60), constant contact 0.16-0.18 s (contact
+//! about 66-70 % of the run), contact_8_wheels 1.10 µs, suspension_elements 0.29 µs;
+//! run_nonlinear_3s 47.6 ms (63).
+//!
+//! The target of 100 is not met: at 1.0 µs per step it needs the contact at about 0.5 µs for
+//! eight wheels (60 ns each, a third of today's), which no bit-exact change reaches: what is
+//! left per wheel is pose trigonometry, one candidate's trace point and rail height, the
+//! Hertz/Kalker/SHE forces and their moments, a chain of square roots and divisions that runs
+//! at about half the instruction rate of the suspension loop.
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion};

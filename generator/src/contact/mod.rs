@@ -34,20 +34,23 @@
 //! Cost of one wheel evaluation (geometry + normal + creep), `cargo bench -p generator --bench
 //! contact`, on the 2-core development machine shared with other jobs (load 1.4-2.6):
 //!
-//! | case | time | instructions (valgrind) |
-//! |---|---|---|
-//! | tables, mixed running states (abs(y) <= 10 mm: tread, contact jumps, flange; both wheels) | 210-235 ns | 2040 |
-//! | tables, tread contact only (abs(y) <= 4 mm) | 146-160 ns | 1470 |
-//! | tables, flange contact (left wheel, 100 um overlap) | 420-480 ns | - |
-//! | direct trace-line search (no tables), mixed | 9-11 us | - |
+//! | case | time | instructions (valgrind) | with the cell summaries |
+//! |---|---|---|---|
+//! | tables, mixed running states (abs(y) <= 10 mm: tread, contact jumps, flange; both wheels) | 210-235 ns | 2040 | 179 ns |
+//! | tables, tread contact only (abs(y) <= 4 mm) | 146-160 ns | 1470 | 126 ns |
+//! | tables, flange contact (left wheel, 100 um overlap) | 420-480 ns | - | 369 ns |
+//! | direct trace-line search (no tables), mixed | 9-11 us | - | 8.9 us |
 //!
 //! (The instruction counts, per evaluation from `valgrind --tool=callgrind`, do not depend on
-//! the machine load; the times varied by about 10 % between runs.) Two-point contact costs:
+//! the machine load; the times varied by about 10 % between runs; the last column was measured
+//! with one of the two cores busy.) In the full simulation (FEMA record 1, PGA 2 m/s², 2 Hz
+//! bridge, 32 s) a wheel evaluation costs 1,236 instructions on average, 1,526 before the
+//! per-cell summaries of [`tables`] (bit-identical results). Two-point contact costs:
 //! before it was added, with one patch per fixed tread/flange part, the same benches gave 150,
 //! 124 and 350 ns, but the force jumped by 28 % where the contact point jumps.
 //!
-//! Tables: 1201 x 53 nodes (0.1 mm x 0.0025 rad), 16 MB, built once per configuration and
-//! process in about 0.15 s on two threads. Tables against the direct search (test
+//! Tables: 1201 x 53 nodes (0.1 mm x 0.0025 rad), 16 MB and 1.5 MB of cell summaries, built
+//! once per configuration and process in about 0.15 s on two threads. Tables against the direct search (test
 //! `contact_tables`, 3264 poses over -14..14 mm lateral shift, roll -0.012..0.019 rad, yaw
 //! -0.011..0.004 rad, overlaps of 30 and 150 um, and flange climb up to 29 mm lift): gap within
 //! 1.9 um when within 0.1 mm of contact (16 um farther out), forces within 1.9 % of

@@ -225,7 +225,11 @@ impl ContactTable {
     /// had its highest gap between them). Shortcuts: far from contact (all node gaps more than SKIP
     /// clear) the node gaps are interpolated; on the tread with a single contact point per node
     /// within CLUSTER of each other the nearest node alone is a candidate. On steep patches
-    /// (`|t| > STEEP`) within NEAR of contact one parabolic step in `s` follows.
+    /// (`|t| > STEEP`) within NEAR of contact one parabolic step in `s` follows. What these tests
+    /// need of the four nodes (their smallest gap, primary slots, the one-candidate condition and
+    /// the smallest secondary gap) is the cell's summary, computed when the tables are built, so
+    /// that a lookup reads one summary instead of scanning the nodes (the same decisions: test
+    /// `cell_summaries_decide_as_the_nodes`).
     #[inline]
     pub fn lookup(
         &self,
