@@ -3,7 +3,7 @@
 
 use crate::campaign::{FrequencyStats, PairKey, PairResult, DECK_SI, IM_NAMES};
 use crate::fragility::PiecewiseLinear;
-use crate::plots::{grid_charts, line_chart, Chart, PlotError, Series};
+use crate::plots::{grid_charts, line_chart, Chart, PlotError, Series, PALETTE};
 use crate::runner::{CampaignFile, RunError};
 use plotters::prelude::*;
 use std::collections::BTreeMap;
@@ -163,18 +163,12 @@ pub fn all(
         .map(|j| {
             let ys: Vec<f64> = stats.iter().map(|s| s.cv[j]).collect();
             // the same colour for an IM of the ground (thin) and of the deck (thick)
-            const C: [(u8, u8, u8); 8] = [
-                (31, 119, 180),
-                (214, 39, 40),
-                (44, 160, 44),
-                (255, 127, 14),
-                (148, 103, 189),
-                (140, 86, 75),
-                (227, 119, 194),
-                (23, 190, 207),
-            ];
             let width = if j < 8 { 1 } else { 3 };
-            let color = if j == DECK_SI { (0, 0, 0) } else { C[j % 8] };
+            let color = if j == DECK_SI {
+                (0, 0, 0)
+            } else {
+                PALETTE[j % PALETTE.len()]
+            };
             Series::new(IM_NAMES[j], &freqs, &ys).styled(color, width)
         })
         .collect();

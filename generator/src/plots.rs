@@ -84,7 +84,8 @@ pub struct Chart {
     pub series: Vec<Series>,
 }
 
-const PALETTE: [(u8, u8, u8); 8] = [
+/// The series colours (Tableau 10's first eight), in order.
+pub(crate) const PALETTE: [(u8, u8, u8); 8] = [
     (31, 119, 180),
     (214, 39, 40),
     (44, 160, 44),

@@ -16,7 +16,7 @@
 use crate::bridge::fem::FemBridge;
 use crate::integrate::SecondOrderSystem;
 use crate::track::{rail_base, DeckPose};
-use crate::vehicle::model::{dof, wheel_index, Model, N_DOF, N_VEHICLE, N_WHEELS};
+use crate::vehicle::model::{dof, wheel_index, Model, N_DOF, N_WHEELS};
 use crate::vehicle::system::CarSystem;
 use crate::wheel_rail::{Side, WheelRail, WheelResult};
 
@@ -279,23 +279,7 @@ impl<C: WheelRail> SecondOrderSystem for Train<'_, C> {
                 }
             }
             let ac = &mut a[c * N_DOF..(c + 1) * N_DOF];
-            for i in 0..N_VEHICLE {
-                ac[i] = q[i] / m.mass[i];
-            }
-            for w in 0..N_WHEELS {
-                let r = dof::rail(w);
-                if m.track.rigid {
-                    ac[r] = 0.0;
-                    ac[r + 1] = 0.0;
-                } else {
-                    let b = base[w];
-                    ac[r] = m.rails.lateral.acceleration(xs[r], vs[r], b[0], b[2], q[r]);
-                    ac[r + 1] =
-                        m.rails
-                            .vertical
-                            .acceleration(xs[r + 1], vs[r + 1], b[1], b[3], q[r + 1]);
-                }
-            }
+            m.accelerations(xs, vs, &q, &base, ac);
             self.deck_reaction(c, xs, vs, t, &mut load);
         }
         self.load_sum = load;

@@ -371,6 +371,40 @@ impl Model {
         q[..nq].copy_from_slice(&qq[..nq]);
     }
 
+    /// Accelerations `a` of one car and its rail oscillators from the generalised forces `q`
+    /// (suspension, gravity and contact; on a rail coordinate the contact force on the rail),
+    /// the state `x`, `v` and the rail bases `base` (`[y, z, vy, vz]` per wheel): `q / m` for the
+    /// vehicle, the oscillators' own law for the rails (zero on a rigid track).
+    #[inline]
+    pub fn accelerations(
+        &self,
+        x: &[f64],
+        v: &[f64],
+        q: &[f64; N_DOF],
+        base: &[[f64; 4]; N_WHEELS],
+        a: &mut [f64],
+    ) {
+        for i in 0..N_VEHICLE {
+            a[i] = q[i] / self.mass[i];
+        }
+        for (w, b) in base.iter().enumerate() {
+            let r = dof::rail(w);
+            if self.track.rigid {
+                a[r] = 0.0;
+                a[r + 1] = 0.0;
+            } else {
+                a[r] = self
+                    .rails
+                    .lateral
+                    .acceleration(x[r], v[r], b[0], b[2], q[r]);
+                a[r + 1] =
+                    self.rails
+                        .vertical
+                        .acceleration(x[r + 1], v[r + 1], b[1], b[3], q[r + 1]);
+            }
+        }
+    }
+
     /// Tension (N) of element `i` at `x`, `v`, `s`.
     pub fn element_tension(&self, i: usize, x: &[f64], v: &[f64], s: &[f64]) -> f64 {
         let el = &self.elements[i];

@@ -6,7 +6,7 @@
 //! same deck motion (decoupled method). Evaluation is element by element and wheel by wheel;
 //! nothing is allocated.
 
-use super::model::{dof, wheel_index, Model, N_DOF, N_VEHICLE, N_WHEELS};
+use super::model::{dof, wheel_index, Model, N_DOF, N_WHEELS};
 use crate::integrate::SecondOrderSystem;
 use crate::irregularity::TrackIrregularity;
 use crate::motion::DeckMotion;
@@ -230,23 +230,6 @@ impl<C: WheelRail> SecondOrderSystem for CarSystem<'_, C> {
         // scratch: `forces` overwrites every entry
         let mut q = [0.0; N_DOF];
         self.forces(t, x, v, s, &mut q, sdot);
-        let m = self.model;
-        for i in 0..N_VEHICLE {
-            a[i] = q[i] / m.mass[i];
-        }
-        for w in 0..N_WHEELS {
-            let r = dof::rail(w);
-            if m.track.rigid {
-                a[r] = 0.0;
-                a[r + 1] = 0.0;
-            } else {
-                let b = self.base[w];
-                a[r] = m.rails.lateral.acceleration(x[r], v[r], b[0], b[2], q[r]);
-                a[r + 1] = m
-                    .rails
-                    .vertical
-                    .acceleration(x[r + 1], v[r + 1], b[1], b[3], q[r + 1]);
-            }
-        }
+        self.model.accelerations(x, v, &q, &self.base, a);
     }
 }
