@@ -160,6 +160,19 @@ pub enum Kind {
     AntiRoll,
 }
 
+/// Tension of the stopper law at elongation `d`: `k (d - gap)` beyond `gap`, `k (d + gap)` below
+/// `-gap`, zero within the free play.
+#[inline]
+pub fn gap_force(d: f64, gap: f64, k: f64) -> f64 {
+    if d > gap {
+        k * (d - gap)
+    } else if d < -gap {
+        k * (d + gap)
+    } else {
+        0.0
+    }
+}
+
 /// One element: sparse row `G` and a law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Element {
@@ -257,15 +270,7 @@ impl Element {
                 sdot[state] = damper.velocity(f);
                 f
             }
-            Law::Gap { gap, k } => {
-                if d > gap {
-                    k * (d - gap)
-                } else if d < -gap {
-                    k * (d + gap)
-                } else {
-                    0.0
-                }
-            }
+            Law::Gap { gap, k } => gap_force(d, gap, k),
         }
     }
 

@@ -16,7 +16,7 @@
 //! spring, car/8 + frame/4 per axle box), so the nominal geometry is in equilibrium apart from
 //! the contact and rail compression, which [`super::equilibrium`] solves for.
 
-use super::elements::{DamperLaw, Element, Kind, Law, PAD};
+use super::elements::{gap_force, DamperLaw, Element, Kind, Law, PAD};
 use super::params::Vehicle;
 use crate::track::{RailOscillators, TrackParams};
 use crate::wheel_rail::Side;
@@ -423,15 +423,7 @@ impl Model {
         match el.law {
             Law::KelvinVoigt { k, preload, .. } => preload + k * d,
             Law::Maxwell { .. } => 0.0,
-            Law::Gap { gap, k } => {
-                if d > gap {
-                    k * (d - gap)
-                } else if d < -gap {
-                    k * (d + gap)
-                } else {
-                    0.0
-                }
-            }
+            Law::Gap { gap, k } => gap_force(d, gap, k),
         }
     }
 
