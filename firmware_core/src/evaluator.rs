@@ -571,7 +571,7 @@ mod tests {
             t if t < 10.0 => 0.06,
             t if t < 20.0 => 0.25,
             t if t < 30.0 => 0.5,
-            _ => return if i % 2 == 0 { 1 } else { -1 },
+            _ => return if i.is_multiple_of(2) { 1 } else { -1 },
         };
         (amp * (2.0 * PI * t).sin() / LSB).round() as i32
     }

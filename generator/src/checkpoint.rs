@@ -37,6 +37,12 @@ pub enum CheckpointError {
         /// Hash of this campaign.
         expected: String,
     },
+    /// Another process (or another open checkpoint of this one) holds the file.
+    #[error("checkpoint {path} is in use by another running campaign (the file is locked); wait for it to finish or give this one another output folder")]
+    Locked {
+        /// The file.
+        path: PathBuf,
+    },
     /// A line in the middle of the file is not valid.
     #[error("checkpoint {path} line {line}: {message}")]
     Corrupt {
@@ -80,12 +86,33 @@ where
             path: path.to_path_buf(),
             source,
         };
+        // Open (or create) and lock first, then read: a second campaign on the same folder
+        // would otherwise cut the file back to its own view of the last complete line while
+        // the first is still appending. The lock (advisory, whole file) lives as long as the
+        // returned checkpoint and ends with the process however it ends. On a file system
+        // without locks the checkpoint works unlocked.
+        let mut file = OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(path)
+            .map_err(io)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(CheckpointError::Locked {
+                    path: path.to_path_buf(),
+                })
+            }
+            Err(std::fs::TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io(e)),
+        }
         let mut done = BTreeMap::new();
         let mut valid_len: u64 = 0;
-        let exists = path.exists();
-        if exists {
-            let f = File::open(path).map_err(io)?;
-            let mut reader = BufReader::new(f);
+        {
+            let mut reader = BufReader::new(&file);
             let mut line = String::new();
             let mut n = 0usize;
             let mut lines: Vec<(usize, String, u64)> = Vec::new();
@@ -144,13 +171,6 @@ where
                 }
             }
         }
-        let mut file = OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .read(true)
-            .write(true)
-            .open(path)
-            .map_err(io)?;
         file.set_len(valid_len).map_err(io)?;
         use std::io::Seek;
         file.seek(std::io::SeekFrom::End(0)).map_err(io)?;
@@ -289,6 +309,28 @@ mod tests {
         let all: BTreeMap<(u32, u32), f64> = read_entries(&p, "abc").unwrap();
         assert_eq!(all.len(), 3);
         assert_eq!(all[&(2, 2)], 7.5);
+        std::fs::remove_file(&p).unwrap();
+    }
+
+    #[test]
+    fn a_second_writer_is_refused_while_the_first_is_open_and_nothing_is_lost() {
+        let p = tmp("locked");
+        let mut a: Checkpoint<u32, f64> = Checkpoint::open(&p, "h").unwrap();
+        a.append(1, 1.5).unwrap();
+        // a second campaign on the same folder (here: a second open file, as another process
+        // would have) must not truncate or interleave with the first
+        match Checkpoint::<u32, f64>::open(&p, "h") {
+            Err(CheckpointError::Locked { path }) => assert_eq!(path, p),
+            Err(e) => panic!("expected Locked, got {e}"),
+            Ok(_) => panic!("a second writer was let in"),
+        }
+        a.append(2, 2.5).unwrap();
+        drop(a);
+        // the lock ends with the first; everything it wrote is there
+        let b: Checkpoint<u32, f64> = Checkpoint::open(&p, "h").unwrap();
+        assert_eq!(b.done().len(), 2);
+        assert_eq!(b.done()[&2], 2.5);
+        drop(b);
         std::fs::remove_file(&p).unwrap();
     }
 

@@ -403,7 +403,7 @@ pub unsafe extern "C" fn drft_init(
         return DRFT_ERR_NULL;
     }
     if storage_len < size_of::<DrftEvaluator>()
-        || (storage as usize) % align_of::<DrftEvaluator>() != 0
+        || !(storage as usize).is_multiple_of(align_of::<DrftEvaluator>())
     {
         return DRFT_ERR_STORAGE;
     }

@@ -407,7 +407,7 @@ pub fn run<C: WheelRail>(
                 }
             }
             if let (Some(h), Some(e)) = (hist.as_mut(), cfg.record_every) {
-                if steps % e.max(1) as u64 == 0 {
+                if steps.is_multiple_of(e.max(1) as u64) {
                     h.t.push(t);
                     for (j, &(c, k)) in tracked.iter().enumerate() {
                         h.poses[j].push(train.poses[c][k]);

@@ -64,8 +64,8 @@ pub mod dof {
             15..=30 => format!("wheelset{}_{}", (i - 15) / 4, W[(i - 15) % 4]),
             31..=46 => {
                 let w = (i - 31) / 2;
-                let side = if w % 2 == 0 { "L" } else { "R" };
-                let d = if (i - 31) % 2 == 0 { "y" } else { "z" };
+                let side = if w.is_multiple_of(2) { "L" } else { "R" };
+                let d = if (i - 31).is_multiple_of(2) { "y" } else { "z" };
                 format!("rail{}{}_{}", w / 2, side, d)
             }
             _ => format!("dof{i}"),
@@ -80,7 +80,14 @@ pub fn wheel_index(k: usize, side: Side) -> usize {
 
 /// Wheelset and side of wheel index `w`.
 pub fn wheel_of(w: usize) -> (usize, Side) {
-    (w / 2, if w % 2 == 0 { Side::Left } else { Side::Right })
+    (
+        w / 2,
+        if w.is_multiple_of(2) {
+            Side::Left
+        } else {
+            Side::Right
+        },
+    )
 }
 
 #[derive(Clone, Copy)]

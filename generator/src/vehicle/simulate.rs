@@ -302,7 +302,7 @@ impl<C: WheelRail> Prepared<'_, C> {
                 }
             }
             if let (Some(h), Some(e)) = (hist.as_mut(), cfg.record_every) {
-                if step % e.max(1) as u64 == 0 {
+                if step.is_multiple_of(e.max(1) as u64) {
                     let r0 = &sys.results[0];
                     let r1 = &sys.results[1];
                     h.t.push(t);

@@ -111,7 +111,7 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
     #[inline]
     pub fn wheel_height(&self, x: &[f64], w: usize) -> f64 {
         let k = w / 2;
-        let sg = if w % 2 == 0 { 1.0 } else { -1.0 };
+        let sg = if w.is_multiple_of(2) { 1.0 } else { -1.0 };
         let i = dof::wheelset(k);
         let zr = if self.model.track.rigid {
             self.base[w][1]
