@@ -136,6 +136,13 @@ pub struct ContactTable {
     cells: Vec<Cell>,
 }
 
+/// The four nodes of the cell whose lower-left node is `k` on a grid of `ny` nodes per row:
+/// lower-left, right, up, up-right (`k` must not be in the last row or column).
+#[inline(always)]
+fn cell_nodes(nodes: &[[Patch; 2]], ny: usize, k: usize) -> [&[Patch; 2]; 4] {
+    [&nodes[k], &nodes[k + 1], &nodes[k + ny], &nodes[k + ny + 1]]
+}
+
 /// The summary of the cell whose nodes are `nodes` (lower-left, right, up, up-right).
 fn cell_of(nodes: [&[Patch; 2]; 4]) -> Cell {
     let mut gmin = f64::INFINITY;
@@ -195,12 +202,7 @@ impl ContactTable {
                     let n = &nodes[k];
                     return cell_of([n, n, n, n]);
                 }
-                cell_of([
-                    &nodes[k],
-                    &nodes[k + 1],
-                    &nodes[k + grid.ny],
-                    &nodes[k + grid.ny + 1],
-                ])
+                cell_of(cell_nodes(&nodes, grid.ny, k))
             })
             .collect();
         ContactTable {
@@ -251,12 +253,7 @@ impl ContactTable {
         }
         let (wy, wp) = (fy - iy as f64, fp - ip as f64);
         let k = ip * g.ny + iy;
-        let nodes = [
-            &self.nodes[k],
-            &self.nodes[k + 1],
-            &self.nodes[k + g.ny],
-            &self.nodes[k + g.ny + 1],
-        ];
+        let nodes = cell_nodes(&self.nodes, g.ny, k);
         let w = [
             (1.0 - wy) * (1.0 - wp),
             wy * (1.0 - wp),
@@ -461,17 +458,14 @@ mod tests {
         for ip in 0..g.np - 1 {
             for iy in 0..g.ny - 1 {
                 let k = ip * g.ny + iy;
-                let nodes = [
-                    &t.nodes[k],
-                    &t.nodes[k + 1],
-                    &t.nodes[k + g.ny],
-                    &t.nodes[k + g.ny + 1],
-                ];
+                let nodes = cell_nodes(&t.nodes, g.ny, k);
                 let cell = &t.cells[k];
                 let mut gmin = f64::INFINITY;
                 let mut all_prim = true;
                 let (mut smin, mut smax, mut tmax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
                 let mut thresholds = vec![0.0, -1e-3, 1e-3];
+                // the non-primary gaps of the nodes with two valid slots
+                let mut secondary_gaps = Vec::new();
                 for (c, n) in nodes.iter().enumerate() {
                     let (v0, v1) = (n[0][f::VALID] >= 0.5, n[1][f::VALID] >= 0.5);
                     let j = usize::from(v1 && (!v0 || n[1][f::GAP] < n[0][f::GAP]));
@@ -486,6 +480,7 @@ mod tests {
                     smax = smax.max(n[j][f::S]);
                     tmax = tmax.max(n[j][f::T].abs());
                     if v0 && v1 {
+                        secondary_gaps.push(n[1 - j][f::GAP]);
                         let q = WINDOW - n[1 - j][f::GAP];
                         thresholds.extend([q, q * (1.0 + 1e-15), q * (1.0 - 1e-15)]);
                     }
@@ -495,12 +490,8 @@ mod tests {
                 assert_eq!(cell.simple, one, "cell {k}");
                 simple += usize::from(one);
                 for qz in thresholds {
-                    let mut secondary = false;
-                    for n in nodes {
-                        let (v0, v1) = (n[0][f::VALID] >= 0.5, n[1][f::VALID] >= 0.5);
-                        let j = usize::from(v1 && (!v0 || n[1][f::GAP] < n[0][f::GAP]));
-                        secondary |= v0 && v1 && qz + n[1 - j][f::GAP] < WINDOW;
-                    }
+                    // node by node, as lookup did
+                    let secondary = secondary_gaps.iter().any(|g| qz + g < WINDOW);
                     assert_eq!(qz + cell.sec_min < WINDOW, secondary, "cell {k} qz {qz}");
                     with_secondary += usize::from(secondary);
                     checked += 1;
