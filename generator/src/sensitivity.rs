@@ -17,7 +17,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::fragility::{fit_piecewise_linear, PiecewiseLinear};
-use crate::plots::{grid_charts, Chart, PlotError, Series};
+use crate::plots::{grid_charts, Chart, PlotError, Series, PALETTE};
 use crate::report::opt;
 
 /// Why a comparison could not be made.
@@ -386,19 +386,14 @@ pub fn comparison_text(runs: &[Run]) -> String {
     s
 }
 
-const COLORS: [(u8, u8, u8); 6] = [
-    (0, 0, 0),
-    (31, 119, 180),
-    (214, 39, 40),
-    (44, 160, 44),
-    (255, 127, 14),
-    (148, 103, 189),
-];
-
 /// The comparison plot: mean SI_L (with the reference's alpha band), alpha / alpha_ref - 1 in
 /// per cent, beta.
 pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError> {
-    let color = |k: usize| COLORS[k % COLORS.len()];
+    // the reference in black, the other runs in the plots' palette
+    let color = |k: usize| match k {
+        0 => (0, 0, 0),
+        _ => PALETTE[(k - 1) % PALETTE.len()],
+    };
     let mut si = Vec::new();
     let mut ratio_s = Vec::new();
     let mut beta = Vec::new();
