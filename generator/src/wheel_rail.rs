@@ -25,6 +25,16 @@ pub enum Side {
 }
 
 impl Side {
+    /// The side of wheel index `w = 2 k + side` of a car (even: left, odd: right).
+    #[inline]
+    pub fn of_wheel(w: usize) -> Side {
+        if w.is_multiple_of(2) {
+            Side::Left
+        } else {
+            Side::Right
+        }
+    }
+
     /// `+1.0` for the left wheel, `-1.0` for the right wheel.
     pub fn sign(self) -> f64 {
         match self {
@@ -132,6 +142,23 @@ pub trait WheelRail: Sync {
         out: &mut WheelResult,
     ) {
         *out = self.evaluate(side, ws, rail, speed);
+    }
+
+    /// The eight wheels of a four-axle car at once: wheel `w` is the left (`w` even) or right
+    /// wheel of wheelset `w / 2` in state `ws[w / 2]`, over the rail head `rails[w]`, its result
+    /// in `out[w]`. The results are those of [`WheelRail::evaluate_into`] wheel by wheel (what
+    /// this default does); a model may override it to evaluate the wheels together.
+    #[inline]
+    fn evaluate_wheels(
+        &self,
+        ws: &[WheelsetState; 4],
+        rails: &[RailState; 8],
+        speed: f64,
+        out: &mut [WheelResult; 8],
+    ) {
+        for (w, (rail, r)) in rails.iter().zip(out.iter_mut()).enumerate() {
+            self.evaluate_into(Side::of_wheel(w), &ws[w / 2], rail, speed, r);
+        }
     }
 
     /// Nominal rolling radius r0 (m).

@@ -617,6 +617,7 @@ impl NonlinearContact {
     }
 
     /// Contact of a left wheel (flange towards -y).
+    #[inline]
     fn evaluate_left(
         &self,
         ws: &WheelsetState,
@@ -627,6 +628,20 @@ impl NonlinearContact {
         let pose = self.pose(ws, rail);
         let mut pats = [[0.0; NF]; 2];
         self.patches(&pose, &mut pats);
+        self.forces_left(&pose, &pats, ws, rail, speed, out);
+    }
+
+    /// Forces of a left wheel at `pose` from its patch records `pats`.
+    #[inline]
+    fn forces_left(
+        &self,
+        pose: &Pose,
+        pats: &[Patch; 2],
+        ws: &WheelsetState,
+        rail: &RailState,
+        speed: f64,
+        out: &mut WheelResult,
+    ) {
         *out = WheelResult {
             min_gap: f64::INFINITY,
             ..WheelResult::default()
@@ -751,6 +766,15 @@ fn mirror_if_right(side: Side, ws: &WheelsetState, rail: &RailState) -> (Wheelse
     }
 }
 
+/// A mirrored left-wheel result back to the right wheel.
+#[inline]
+fn flip_right(r: &mut WheelResult) {
+    r.force[1] = -r.force[1];
+    r.moment[0] = -r.moment[0];
+    r.moment[2] = -r.moment[2];
+    r.rail_force[0] = -r.rail_force[0];
+}
+
 impl WheelRail for NonlinearContact {
     fn evaluate(
         &self,
@@ -778,10 +802,33 @@ impl WheelRail for NonlinearContact {
             Side::Right => {
                 let (m, mr) = mirror_if_right(side, ws, rail);
                 self.evaluate_left(&m, &mr, speed, r);
-                r.force[1] = -r.force[1];
-                r.moment[0] = -r.moment[0];
-                r.moment[2] = -r.moment[2];
-                r.rail_force[0] = -r.rail_force[0];
+                flip_right(r);
+            }
+        }
+    }
+
+    /// The eight wheels in three passes (poses, patch records, forces) instead of one wheel
+    /// after another: the same operations on the same numbers, so the same bits, but the
+    /// independent square roots and divisions of the wheels overlap in the processor.
+    fn evaluate_wheels(
+        &self,
+        ws: &[WheelsetState; 4],
+        rails: &[RailState; 8],
+        speed: f64,
+        out: &mut [WheelResult; 8],
+    ) {
+        let mirrored: [(WheelsetState, RailState); 8] =
+            std::array::from_fn(|w| mirror_if_right(Side::of_wheel(w), &ws[w / 2], &rails[w]));
+        let poses: [Pose; 8] = std::array::from_fn(|w| self.pose(&mirrored[w].0, &mirrored[w].1));
+        let mut pats = [[[0.0; NF]; 2]; 8];
+        for (pose, p) in poses.iter().zip(pats.iter_mut()) {
+            self.patches(pose, p);
+        }
+        for w in 0..8 {
+            let (m, mr) = &mirrored[w];
+            self.forces_left(&poses[w], &pats[w], m, mr, speed, &mut out[w]);
+            if Side::of_wheel(w) == Side::Right {
+                flip_right(&mut out[w]);
             }
         }
     }
@@ -798,6 +845,56 @@ impl WheelRail for NonlinearContact {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The eight-wheel evaluation gives every wheel's result of the one-wheel evaluation, to the
+    /// bit, for poses from rocking lift to flange contact, on both sides, with and without tables.
+    #[test]
+    fn eight_wheels_at_once_are_the_wheels_one_by_one() {
+        let model = NonlinearContact::new(&ContactConfig::default()).unwrap();
+        let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut rnd = |scale: f64| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            scale * ((seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
+        };
+        let (mut flange, mut lifted, mut patches) = (0, 0, 0);
+        for m in [model.clone(), model.without_tables()] {
+            for _ in 0..60 {
+                let ws: [WheelsetState; 4] = std::array::from_fn(|_| WheelsetState {
+                    y: rnd(0.012),
+                    z: rnd(3e-4) - 1e-4,
+                    phi: rnd(0.004),
+                    psi: rnd(0.004),
+                    vy: rnd(0.3),
+                    vz: rnd(0.05),
+                    vphi: rnd(0.1),
+                    vpsi: rnd(0.1),
+                });
+                let rails: [RailState; 8] = std::array::from_fn(|_| RailState {
+                    y: rnd(1e-3),
+                    z: rnd(1e-4),
+                    vy: rnd(0.02),
+                    vz: rnd(0.01),
+                });
+                let mut all = [WheelResult::default(); 8];
+                m.evaluate_wheels(&ws, &rails, 83.3, &mut all);
+                for (w, got) in all.iter().enumerate() {
+                    let side = Side::of_wheel(w);
+                    let one = m.evaluate(side, &ws[w / 2], &rails[w], 83.3);
+                    assert_eq!(format!("{got:?}"), format!("{one:?}"), "wheel {w}");
+                    flange += usize::from(one.flange_contact);
+                    lifted += usize::from(one.n_patches == 0);
+                    patches += one.n_patches;
+                }
+            }
+        }
+        // the poses did reach every regime
+        assert!(
+            flange > 20 && lifted > 20 && patches > 400,
+            "{flange} {lifted} {patches}"
+        );
+    }
 
     #[test]
     fn fast_trig_matches_std() {

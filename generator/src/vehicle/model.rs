@@ -80,14 +80,7 @@ pub fn wheel_index(k: usize, side: Side) -> usize {
 
 /// Wheelset and side of wheel index `w`.
 pub fn wheel_of(w: usize) -> (usize, Side) {
-    (
-        w / 2,
-        if w.is_multiple_of(2) {
-            Side::Left
-        } else {
-            Side::Right
-        },
-    )
+    (w / 2, Side::of_wheel(w))
 }
 
 #[derive(Clone, Copy)]

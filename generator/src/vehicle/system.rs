@@ -144,7 +144,7 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
             None => DeckPose::default(),
         };
         for w in 0..N_WHEELS {
-            let side = if w % 2 == 0 { Side::Left } else { Side::Right };
+            let side = Side::of_wheel(w);
             self.base[w] = rail_base(&m.track, &pose, side);
         }
         if let Some(irr) = self.irregularity {
@@ -169,16 +169,17 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
         }
         q.copy_from_slice(&m.gravity);
         m.add_element_forces(x, v, s, q, sdot);
+        let wss: [WheelsetState; 4] = std::array::from_fn(|k| Self::wheelset_state(x, v, k));
+        let rails: [RailState; N_WHEELS] = std::array::from_fn(|w| self.rail_state(x, v, w));
+        // all wheels first (in place, no copy of the results), then their sums in wheel order
+        self.contact
+            .evaluate_wheels(&wss, &rails, self.speed, &mut self.results);
         let mut power = 0.0;
-        for k in 0..4 {
-            let ws = Self::wheelset_state(x, v, k);
+        for (k, ws) in wss.iter().enumerate() {
             let i = dof::wheelset(k);
             for side in [Side::Left, Side::Right] {
                 let w = wheel_index(k, side);
-                let rail = self.rail_state(x, v, w);
-                // evaluated in place (no copy of the result)
-                self.contact
-                    .evaluate_into(side, &ws, &rail, self.speed, &mut self.results[w]);
+                let rail = &rails[w];
                 let r = &self.results[w];
                 q[i] += r.force[1];
                 q[i + 1] += r.force[2];
