@@ -276,28 +276,31 @@ impl ContactTable {
             out[0][f::VALID] = if wv >= 0.5 { 1.0 } else { 0.0 };
             return true;
         }
-        // candidates (corner, slot) and their exact gaps
-        let mut cand = [(0.0f64, 0.0f64, 0.0f64, 0usize, 0usize); 8];
-        let mut nc = 0;
         if cell.simple && !secondary {
+            // one candidate, the primary slot of the nearest node: no second patch
             let mut kbest = 0;
             for c in 1..4 {
                 if w[c] > w[kbest] {
                     kbest = c;
                 }
             }
-            cand[0] = (0.0, 0.0, 0.0, kbest, prim[kbest]);
-            nc = 1;
-        } else {
-            for (c, node) in nodes.iter().enumerate() {
-                for (j, p) in node.iter().enumerate() {
-                    if p[f::VALID] >= 0.5
-                        && p[f::GAP] < FAR_GAP
-                        && (j == prim[c] || qz + p[f::GAP] < WINDOW)
-                    {
-                        cand[nc] = (0.0, 0.0, 0.0, c, j);
-                        nc += 1;
-                    }
+            let p = &nodes[kbest][prim[kbest]];
+            let (qy_c, qz_c) = geom.trace_rt(pose, p[f::S], p[f::RAD], p[f::T]);
+            let gap = qz_c - rail.value_or(pose.qy + qy_c, NO_RAIL);
+            fill(geom, pose, qz, p, (gap, qy_c, qz_c), &mut out[0]);
+            return true;
+        }
+        // candidates (corner, slot) and their exact gaps
+        let mut cand = [(0.0f64, 0.0f64, 0.0f64, 0usize, 0usize); 8];
+        let mut nc = 0;
+        for (c, node) in nodes.iter().enumerate() {
+            for (j, p) in node.iter().enumerate() {
+                if p[f::VALID] >= 0.5
+                    && p[f::GAP] < FAR_GAP
+                    && (j == prim[c] || qz + p[f::GAP] < WINDOW)
+                {
+                    cand[nc] = (0.0, 0.0, 0.0, c, j);
+                    nc += 1;
                 }
             }
         }
@@ -358,66 +361,8 @@ impl ContactTable {
             }
         }
         let fill = |i: usize, o: &mut Patch| {
-            // the node's record, field by field (GAP, QY, QZ, SIN, COS and VALID are set
-            // below): inline moves instead of a call to copy the whole record
-            let src = nodes[cand[i].3][cand[i].4];
-            for k in [
-                f::T,
-                f::S,
-                f::RAD,
-                f::XARM,
-                f::INVG,
-                f::K11,
-                f::K22,
-                f::K23,
-                f::K33,
-                f::AB,
-                f::SBAR,
-            ] {
-                o[k] = src[k];
-            }
-            let (mut best, mut bq) = (cand[i].0, (cand[i].1, cand[i].2));
-            // steep patch in or near contact: one parabolic step in s
-            if o[f::T].abs() > STEEP && qz + best < NEAR {
-                let wh = &geom.wheel.samples;
-                let ev = |s: f64| {
-                    wh.eval(s).map(|(h, dh, _)| {
-                        let (qy_s, qz_s) = geom.trace_rt(pose, s, geom.r0 + h, -dh);
-                        (
-                            qz_s - rail.value_or(pose.qy + qy_s, NO_RAIL),
-                            qy_s,
-                            qz_s,
-                            h,
-                            dh,
-                        )
-                    })
-                };
-                let (s0, ds) = (o[f::S], wh.dx);
-                if let (Some(m), Some(z), Some(p)) = (ev(s0 - ds), ev(s0), ev(s0 + ds)) {
-                    let den = m.0 - 2.0 * z.0 + p.0;
-                    if den > 0.0 && m.0 < FAR_GAP && p.0 < FAR_GAP {
-                        let s1 = s0 + (0.5 * (m.0 - p.0) / den).clamp(-1.0, 1.0) * ds;
-                        if let Some(r) = ev(s1) {
-                            if r.0 < best {
-                                best = r.0;
-                                bq = (r.1, r.2);
-                                o[f::S] = s1;
-                                o[f::RAD] = geom.r0 + r.3;
-                                o[f::T] = -r.4;
-                                o[f::XARM] = o[f::RAD] * o[f::T] - s1;
-                            }
-                        }
-                    }
-                }
-            }
-            o[f::GAP] = best;
-            o[f::QY] = bq.0;
-            o[f::QZ] = bq.1;
-            let dz = rail.slope_or_zero(pose.qy + bq.0);
-            let nr = 1.0 / (1.0 + dz * dz).sqrt();
-            o[f::SIN] = dz * nr;
-            o[f::COS] = nr;
-            o[f::VALID] = 1.0;
+            let c = cand[i];
+            fill(geom, pose, qz, &nodes[c.3][c.4], (c.0, c.1, c.2), o);
         };
         if b == usize::MAX {
             fill(a, &mut out[0]);
@@ -438,6 +383,80 @@ impl ContactTable {
         self.nodes.len() * std::mem::size_of::<[Patch; 2]>()
             + self.cells.len() * std::mem::size_of::<Cell>()
     }
+}
+
+/// A patch record from the node record `src` of a candidate with gap, `Q_y` and `Q_z`
+/// `(gap, qy, qz_c)` at `pose` (height `qz`): the node's fields, field by field (GAP, QY, QZ,
+/// SIN, COS and VALID are set here: inline moves instead of a call to copy the whole record),
+/// a steep patch in or near contact refined by one parabolic step in `s`, the contact angle
+/// from the rail slope.
+#[inline(always)]
+fn fill(
+    geom: &Geometry,
+    pose: &SearchPose,
+    qz: f64,
+    src: &Patch,
+    (gap, qy, qz_c): (f64, f64, f64),
+    o: &mut Patch,
+) {
+    let rail = &geom.rail.samples;
+    for k in [
+        f::T,
+        f::S,
+        f::RAD,
+        f::XARM,
+        f::INVG,
+        f::K11,
+        f::K22,
+        f::K23,
+        f::K33,
+        f::AB,
+        f::SBAR,
+    ] {
+        o[k] = src[k];
+    }
+    let (mut best, mut bq) = (gap, (qy, qz_c));
+    // steep patch in or near contact: one parabolic step in s
+    if o[f::T].abs() > STEEP && qz + best < NEAR {
+        let wh = &geom.wheel.samples;
+        let ev = |s: f64| {
+            wh.eval(s).map(|(h, dh, _)| {
+                let (qy_s, qz_s) = geom.trace_rt(pose, s, geom.r0 + h, -dh);
+                (
+                    qz_s - rail.value_or(pose.qy + qy_s, NO_RAIL),
+                    qy_s,
+                    qz_s,
+                    h,
+                    dh,
+                )
+            })
+        };
+        let (s0, ds) = (o[f::S], wh.dx);
+        if let (Some(m), Some(z), Some(p)) = (ev(s0 - ds), ev(s0), ev(s0 + ds)) {
+            let den = m.0 - 2.0 * z.0 + p.0;
+            if den > 0.0 && m.0 < FAR_GAP && p.0 < FAR_GAP {
+                let s1 = s0 + (0.5 * (m.0 - p.0) / den).clamp(-1.0, 1.0) * ds;
+                if let Some(r) = ev(s1) {
+                    if r.0 < best {
+                        best = r.0;
+                        bq = (r.1, r.2);
+                        o[f::S] = s1;
+                        o[f::RAD] = geom.r0 + r.3;
+                        o[f::T] = -r.4;
+                        o[f::XARM] = o[f::RAD] * o[f::T] - s1;
+                    }
+                }
+            }
+        }
+    }
+    o[f::GAP] = best;
+    o[f::QY] = bq.0;
+    o[f::QZ] = bq.1;
+    let dz = rail.slope_or_zero(pose.qy + bq.0);
+    let nr = 1.0 / (1.0 + dz * dz).sqrt();
+    o[f::SIN] = dz * nr;
+    o[f::COS] = nr;
+    o[f::VALID] = 1.0;
 }
 
 #[cfg(test)]
