@@ -611,6 +611,11 @@ impl NonlinearContact {
                 return;
             }
         }
+        self.direct_patches(pose, out);
+    }
+
+    /// Both patch records of a left wheel by the direct search.
+    fn direct_patches(&self, pose: &Pose, out: &mut [Patch; 2]) {
         let raw = self.geom.search(&pose.search);
         out[0] = self.pb.patch(&raw[0]);
         out[1] = self.pb.patch(&raw[1]);
@@ -821,8 +826,18 @@ impl WheelRail for NonlinearContact {
             std::array::from_fn(|w| mirror_if_right(Side::of_wheel(w), &ws[w / 2], &rails[w]));
         let poses: [Pose; 8] = std::array::from_fn(|w| self.pose(&mirrored[w].0, &mirrored[w].1));
         let mut pats = [[[0.0; NF]; 2]; 8];
-        for (pose, p) in poses.iter().zip(pats.iter_mut()) {
-            self.patches(pose, p);
+        let found = match &self.table {
+            Some(t) => t.lookup_wheels(
+                &self.geom,
+                std::array::from_fn(|w| (&poses[w].search, poses[w].phi, poses[w].qz)),
+                &mut pats,
+            ),
+            None => [false; 8],
+        };
+        for w in 0..8 {
+            if !found[w] {
+                self.direct_patches(&poses[w], &mut pats[w]);
+            }
         }
         for w in 0..8 {
             let (m, mr) = &mirrored[w];

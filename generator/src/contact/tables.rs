@@ -241,15 +241,66 @@ impl ContactTable {
         qz: f64,
         out: &mut [Patch; 2],
     ) -> bool {
+        match self.locate(geom, pose, phi, qz, out) {
+            Located::Outside => false,
+            Located::Done => true,
+            Located::One(p) => {
+                one_candidate(geom, pose, qz, p, &mut out[0]);
+                true
+            }
+        }
+    }
+
+    /// [`ContactTable::lookup`] of several wheels, in two passes: first each wheel's cell and
+    /// the decisions that depend on it (the general cases completed there), then the patch
+    /// records of the wheels with one candidate, whose computations are independent of each
+    /// other and overlap in the processor. The results are those of `lookup` wheel by wheel.
+    #[inline]
+    pub fn lookup_wheels<const N: usize>(
+        &self,
+        geom: &Geometry,
+        poses: [(&SearchPose, f64, f64); N],
+        out: &mut [[Patch; 2]; N],
+    ) -> [bool; N] {
+        let located: [Located; N] = std::array::from_fn(|w| {
+            self.locate(geom, poses[w].0, poses[w].1, poses[w].2, &mut out[w])
+        });
+        let mut found = [false; N];
+        for (w, l) in located.iter().enumerate() {
+            found[w] = match l {
+                Located::Outside => false,
+                Located::Done => true,
+                Located::One(p) => {
+                    one_candidate(geom, poses[w].0, poses[w].2, p, &mut out[w][0]);
+                    true
+                }
+            };
+        }
+        found
+    }
+
+    /// The first part of [`ContactTable::lookup`]: the cell of the pose and what it decides.
+    /// Outside the tables nothing is written; far from contact and in the general cases the
+    /// records are complete in `out`; with one candidate `out[1]` is complete and `out[0]` is
+    /// for [`one_candidate`] to fill from the node record returned.
+    #[inline(always)]
+    fn locate(
+        &self,
+        geom: &Geometry,
+        pose: &SearchPose,
+        phi: f64,
+        qz: f64,
+        out: &mut [Patch; 2],
+    ) -> Located<'_> {
         let g = &self.grid;
         let fy = (pose.qy - g.y0) * self.inv_dy;
         let fp = (phi - g.p0) * self.inv_dp;
         if !(fy >= 0.0 && fp >= 0.0) {
-            return false;
+            return Located::Outside;
         }
         let (iy, ip) = (index_of(fy), index_of(fp));
         if iy + 1 >= g.ny || ip + 1 >= g.np {
-            return false;
+            return Located::Outside;
         }
         let (wy, wp) = (fy - iy as f64, fp - ip as f64);
         let k = ip * g.ny + iy;
@@ -274,7 +325,7 @@ impl ContactTable {
             let wv: f64 = (0..4).map(|c| w[c] * nodes[c][0][f::VALID]).sum();
             out[0][f::GAP] = (0..4).map(|c| w[c] * nodes[c][0][f::GAP]).sum();
             out[0][f::VALID] = if wv >= 0.5 { 1.0 } else { 0.0 };
-            return true;
+            return Located::Done;
         }
         if cell.simple && !secondary {
             // one candidate, the primary slot of the nearest node: no second patch
@@ -284,11 +335,7 @@ impl ContactTable {
                     kbest = c;
                 }
             }
-            let p = &nodes[kbest][prim[kbest]];
-            let (qy_c, qz_c) = geom.trace_rt(pose, p[f::S], p[f::RAD], p[f::T]);
-            let gap = qz_c - rail.value_or(pose.qy + qy_c, NO_RAIL);
-            fill(geom, pose, qz, p, (gap, qy_c, qz_c), &mut out[0]);
-            return true;
+            return Located::One(&nodes[kbest][prim[kbest]]);
         }
         // candidates (corner, slot) and their exact gaps
         let mut cand = [(0.0f64, 0.0f64, 0.0f64, 0usize, 0usize); 8];
@@ -308,7 +355,7 @@ impl ContactTable {
             out[0] = nodes[0][0];
             out[0][f::GAP] = 1.0;
             out[0][f::VALID] = 0.0;
-            return true;
+            return Located::Done;
         }
         let mut a = 0;
         for i in 0..nc {
@@ -375,7 +422,7 @@ impl ContactTable {
                 out.swap(0, 1);
             }
         }
-        true
+        Located::Done
     }
 
     /// Memory held by the nodes and cell summaries (bytes).
@@ -383,6 +430,31 @@ impl ContactTable {
         self.nodes.len() * std::mem::size_of::<[Patch; 2]>()
             + self.cells.len() * std::mem::size_of::<Cell>()
     }
+}
+
+/// What [`ContactTable::locate`] leaves to do.
+enum Located<'a> {
+    /// The pose is outside the tables.
+    Outside,
+    /// The records are complete.
+    Done,
+    /// One candidate, from this node record.
+    One(&'a Patch),
+}
+
+/// The patch record of the single candidate `p` (a node's primary slot) at `pose`: its exact
+/// gap at the node's wheel point, then [`fill`].
+#[inline(always)]
+fn one_candidate(geom: &Geometry, pose: &SearchPose, qz: f64, p: &Patch, o: &mut Patch) {
+    fill(geom, pose, qz, p, candidate_gap(geom, pose, p), o);
+}
+
+/// The exact gap, `Q_y` and `Q_z` `(gap, qy, qz)` of a candidate at its node's wheel point.
+#[inline(always)]
+fn candidate_gap(geom: &Geometry, pose: &SearchPose, p: &Patch) -> (f64, f64, f64) {
+    let (qy_c, qz_c) = geom.trace_rt(pose, p[f::S], p[f::RAD], p[f::T]);
+    let gap = qz_c - geom.rail.samples.value_or(pose.qy + qy_c, NO_RAIL);
+    (gap, qy_c, qz_c)
 }
 
 /// A patch record from the node record `src` of a candidate with gap, `Q_y` and `Q_z`
