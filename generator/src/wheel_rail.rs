@@ -83,9 +83,9 @@ pub struct RailState {
 pub struct ContactPatch {
     /// Normal force (N, >= 0).
     pub normal: f64,
-    /// Contact angle (rad): angle between the contact normal and the vertical, positive when the
-    /// normal pushes the wheel away from its own flange (i.e. towards the track centre).
-    pub angle: f64,
+    /// Sine and cosine of the contact angle (see [`ContactPatch::angle`]), as the force
+    /// computation has them.
+    pub angle_sin_cos: [f64; 2],
     /// Rolling radius at the contact point (m).
     pub rolling_radius: f64,
     /// Lateral coordinate of the contact point on the wheel profile, from the nominal rolling
@@ -97,6 +97,15 @@ pub struct ContactPatch {
     pub creepage: [f64; 3],
     /// Longitudinal and lateral creep forces in the contact plane (N).
     pub creep_force: [f64; 2],
+}
+
+impl ContactPatch {
+    /// Contact angle (rad): angle between the contact normal and the vertical, positive when the
+    /// normal pushes the wheel away from its own flange (i.e. towards the track centre).
+    /// Computed when asked, not in the time loop.
+    pub fn angle(&self) -> f64 {
+        self.angle_sin_cos[0].atan2(self.angle_sin_cos[1])
+    }
 }
 
 /// Maximum number of contact patches a wheel can report (tread and flange).

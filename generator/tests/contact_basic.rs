@@ -43,8 +43,8 @@ fn static_centred_wheelset_gives_the_hertz_penetration() {
         // at rest every creepage and creep force vanishes: the force is the normal force alone
         assert_eq!(p.creepage, [0.0, 0.0, 0.0]);
         assert_eq!(p.creep_force, [0.0, 0.0]);
-        assert!((r.force[2] - p.normal * p.angle.cos()).abs() < 1e-6 * load);
-        assert!((r.force[1] + p.normal * p.angle.sin()).abs() < 1e-6 * load);
+        assert!((r.force[2] - p.normal * p.angle().cos()).abs() < 1e-6 * load);
+        assert!((r.force[1] + p.normal * p.angle().sin()).abs() < 1e-6 * load);
         // P = (delta_N/G)^1.5 with G = 3.86e-8 R^-0.115 (worn tread law)
         let g = 3.86e-8 * p.rolling_radius.powf(-0.115);
         let delta_expected = g * p.normal.powf(2.0 / 3.0);
@@ -63,11 +63,11 @@ fn static_centred_wheelset_gives_the_hertz_penetration() {
         // geometric conversion: delta_N = vertical overlap * cos(contact angle in the rail frame)
         let cant = (1.0f64 / 40.0).atan();
         let overlap = -r.min_gap;
-        assert!((p.penetration - overlap * (p.angle - cant).cos()).abs() < 1e-12);
+        assert!((p.penetration - overlap * (p.angle() - cant).cos()).abs() < 1e-12);
         // rail force equal and opposite
         assert_eq!(r.rail_force, [-r.force[1], -r.force[2]]);
         // the contact lies on the tread near the nominal circle
-        assert!(p.angle.to_degrees() > 1.0 && p.angle.to_degrees() < 4.0);
+        assert!(p.angle().to_degrees() > 1.0 && p.angle().to_degrees() < 4.0);
         assert!(!r.flange_contact);
     }
 }
@@ -144,7 +144,7 @@ fn flange_climb_up_to_and_beyond_28mm_stays_finite_and_unloads() {
                 assert!(r.flange_contact, "lift {lift}: {:?}", r.patches[0]);
                 let a = r.patches[..r.n_patches]
                     .iter()
-                    .map(|p| p.angle)
+                    .map(|p| p.angle())
                     .fold(0.0, f64::max);
                 assert!(
                     a.to_degrees() > 60.0,

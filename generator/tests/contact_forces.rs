@@ -133,18 +133,18 @@ fn normal_penetration_on_the_flange_is_the_vertical_overlap_times_cos_delta() {
     assert_eq!(r.n_patches, 1, "{r:?}");
     let p = r.patches[0];
     assert!(
-        p.angle.to_degrees() > 60.0,
+        p.angle().to_degrees() > 60.0,
         "flange angle {}",
-        p.angle.to_degrees()
+        p.angle().to_degrees()
     );
     assert!(r.flange_contact);
     // delta_N = delta_z cos(delta'), delta' the contact angle in the rail frame
     let dz = -r.min_gap;
-    assert!((p.penetration - dz * (p.angle - cant).cos()).abs() < 1e-12);
+    assert!((p.penetration - dz * (p.angle() - cant).cos()).abs() < 1e-12);
     // geometric meaning: moving the wheelset out along the contact normal by e reduces the
     // normal approach by e (dividing by the cosine instead would give e / cos² ~ 8.5 e)
     let e = 5e-6;
-    let (s, c) = p.angle.sin_cos();
+    let (s, c) = p.angle().sin_cos();
     let moved = WheelsetState {
         y: ws.y - e * s,
         z: ws.z + e * c,
@@ -215,21 +215,21 @@ fn two_separate_patches_touch_at_once_in_two_point_contact() {
         ws.y * 1e3,
         ws.z * 1e3,
         t.wheel_s * 1e3,
-        t.angle.to_degrees(),
+        t.angle().to_degrees(),
         t.normal * 1e-3,
         fl.wheel_s * 1e3,
-        fl.angle.to_degrees(),
+        fl.angle().to_degrees(),
         fl.normal * 1e-3
     );
     assert!(
-        t.angle.to_degrees() < 30.0,
+        t.angle().to_degrees() < 30.0,
         "first patch angle {}",
-        t.angle.to_degrees()
+        t.angle().to_degrees()
     );
     assert!(
-        fl.angle.to_degrees() > 60.0,
+        fl.angle().to_degrees() > 60.0,
         "flange patch angle {}",
-        fl.angle.to_degrees()
+        fl.angle().to_degrees()
     );
     assert!(
         fl.wheel_s > t.wheel_s + 0.005,
@@ -242,7 +242,7 @@ fn two_separate_patches_touch_at_once_in_two_point_contact() {
     // the resultant is the sum of both patches' normal and creep forces (vertical check)
     let fz: f64 = [t, fl]
         .iter()
-        .map(|p| p.normal * p.angle.cos() + p.creep_force[1] * p.angle.sin())
+        .map(|p| p.normal * p.angle().cos() + p.creep_force[1] * p.angle().sin())
         .sum();
     assert!(
         (fz - r.force[2]).abs() < 1e-6 * fz.abs(),

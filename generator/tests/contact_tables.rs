@@ -54,7 +54,7 @@ fn compare(tab: &NonlinearContact, dir: &NonlinearContact, states: &[WheelsetSta
                 for k in 0..a.n_patches {
                     st.angle = st
                         .angle
-                        .max((a.patches[k].angle - b.patches[k].angle).abs());
+                        .max((a.patches[k].angle() - b.patches[k].angle()).abs());
                 }
             }
         }

@@ -78,7 +78,7 @@ impl WheelRail for Rescaled<'_> {
         for p in &r.patches[..r.n_patches] {
             let mut k = 1.0;
             if self.cos_fix {
-                k *= (p.angle - self.cant).cos().powf(-2.5);
+                k *= (p.angle() - self.cant).cos().powf(-2.5);
             }
             if let Some(g0) = self.const_g {
                 let g = p.penetration / p.normal.powf(2.0 / 3.0);

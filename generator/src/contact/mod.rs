@@ -341,48 +341,6 @@ fn asin_small(x: f64) -> f64 {
     }
 }
 
-/// `atan2(y, x)` for `x > 0` or small `|y/x|` ... general: octant reduction and an odd
-/// polynomial of degree 15 on `[0, 1]` (Abramowitz-Stegun style minimax fit; error < 2e-8 rad).
-#[inline(always)]
-fn atan2_fast(y: f64, x: f64) -> f64 {
-    use std::f64::consts::{FRAC_PI_2, PI};
-    let (ax, ay) = (x.abs(), y.abs());
-    let (num, den, swap) = if ay > ax {
-        (ax, ay, true)
-    } else {
-        (ay, ax, false)
-    };
-    if den == 0.0 {
-        return 0.0;
-    }
-    let z = num / den;
-    // reduce to |z| <= tan(pi/8) with atan(z) = pi/4 + atan((z - 1)/(z + 1))
-    let (z, off) = if z > 0.414_213_562_373_095 {
-        ((z - 1.0) / (z + 1.0), std::f64::consts::FRAC_PI_4)
-    } else {
-        (z, 0.0)
-    };
-    let z2 = z * z;
-    let mut a = off
-        + z * (1.0
-            - z2 * (1.0 / 3.0
-                - z2 * (1.0 / 5.0
-                    - z2 * (1.0 / 7.0
-                        - z2 * (1.0 / 9.0
-                            - z2 * (1.0 / 11.0 - z2 * (1.0 / 13.0 - z2 * (1.0 / 15.0))))))));
-    if swap {
-        a = FRAC_PI_2 - a;
-    }
-    if x < 0.0 {
-        a = PI - a;
-    }
-    if y < 0.0 {
-        -a
-    } else {
-        a
-    }
-}
-
 impl NonlinearContact {
     /// Builds the model (and, with `use_tables`, its tables, or reuses those of an equal
     /// configuration built earlier in this process).
@@ -719,7 +677,7 @@ impl NonlinearContact {
             }
             out.patches[out.n_patches] = ContactPatch {
                 normal,
-                angle: atan2_fast(sd, cd),
+                angle_sin_cos: [sd, cd],
                 rolling_radius: p[f::RAD],
                 wheel_s: p[f::S],
                 penetration: delta_n,
@@ -918,8 +876,6 @@ mod tests {
             let (s, c) = sin_cos(a);
             let (s0, c0) = a.sin_cos();
             assert!((s - s0).abs() < 1e-15 && (c - c0).abs() < 1e-15, "{a}");
-            let (y, x) = (a.sin() * 3.0, a.cos() * 3.0);
-            assert!((atan2_fast(y, x) - y.atan2(x)).abs() < 2e-8, "atan2 at {a}");
             let r = k as f64 * 1e-4;
             assert!((asin_small(r) - r.asin()).abs() < 1e-9, "asin at {r}");
         }

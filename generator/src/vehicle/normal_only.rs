@@ -26,7 +26,8 @@ impl<C: WheelRail> WheelRail for NormalOnly<'_, C> {
         let (mut fy, mut fz, mut mx) = (0.0, 0.0, 0.0);
         let a = self.0.half_contact_spacing();
         for p in &mut r.patches[..r.n_patches.min(crate::wheel_rail::MAX_PATCHES)] {
-            let (py, pz) = (-sg * p.normal * p.angle.sin(), p.normal * p.angle.cos());
+            let (sin, cos) = p.angle().sin_cos();
+            let (py, pz) = (-sg * p.normal * sin, p.normal * cos);
             // Contact point: lateral `side (a - wheel_s)`, vertical `-rolling_radius`.
             let (yc, zc) = (sg * (a - p.wheel_s), -p.rolling_radius);
             fy += py;

@@ -210,7 +210,7 @@ impl WheelRail for SimpleContact {
         let angle = dh.atan();
         out.patches[0] = ContactPatch {
             normal: n,
-            angle,
+            angle_sin_cos: [angle.sin(), angle.cos()],
             rolling_radius: self.r0 + h,
             wheel_s: s,
             penetration: pen,
