@@ -291,6 +291,24 @@ fn benches(c: &mut Criterion) {
             s
         })
     });
+    g.bench_function("contact_8_wheels_nonlinear_together", |b| {
+        let ws: [WheelsetState; 4] = std::array::from_fn(|k| {
+            let i = dof::wheelset(k);
+            WheelsetState {
+                y: xs[i],
+                z: xs[i + 1],
+                phi: xs[i + 2],
+                psi: xs[i + 3],
+                vy: 0.01,
+                ..Default::default()
+            }
+        });
+        let mut out = [WheelResult::default(); 8];
+        b.iter(|| {
+            nl.evaluate_wheels(black_box(&ws), &[RailState::default(); 8], 83.33, &mut out);
+            out.iter().map(|r| r.force[2]).sum::<f64>()
+        })
+    });
     g.bench_function("suspension_elements", |b| {
         let mut q = [0.0; N_DOF];
         let mut sd = vec![0.0; p_nl.model.n_internal];
