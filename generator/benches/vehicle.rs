@@ -52,11 +52,32 @@
 //! about 66-70 % of the run), contact_8_wheels 1.10 µs, suspension_elements 0.29 µs;
 //! run_nonlinear_3s 47.6 ms (63).
 //!
-//! The target of 100 is not met: at 1.0 µs per step it needs the contact at about 0.5 µs for
-//! eight wheels (60 ns each, a third of today's), which no bit-exact change reaches: what is
-//! left per wheel is pose trigonometry, one candidate's trace point and rail height, the
-//! Hertz/Kalker/SHE forces and their moments, a chain of square roots and divisions that runs
-//! at about half the instruction rate of the suspension loop.
+//! The eight wheels together (all bit-identical: `perf_check` output unchanged, and the test
+//! `eight_wheels_at_once_are_the_wheels_one_by_one`). `WheelRail::evaluate_wheels` evaluates a
+//! car's wheels in passes (all poses, then all table lookups, then all forces) instead of one
+//! wheel after another, so that the wheels' independent chains of square roots, divisions and
+//! dependent loads overlap in the out-of-order core; a lookup with a single candidate goes
+//! straight to its record; the contact angle is kept as its sine and cosine (the atan2 left the
+//! time loop). Same idle machine, the builds alternated five times (best of 5 of 3 runs each):
+//! FEMA 1 0.52 s (RTF 61.5) -> three passes 0.45 s (71) -> single-candidate path 0.41 s (77.7)
+//! -> two-pass lookups 0.41 s (78.7) -> no atan2 0.39 s (81). This bench afterwards, idle:
+//! FEMA 1 best of 3 0.396 s (real-time factor 80.8), criterion mean 402.8 ms (79.4), constant
+//! contact 0.165 s (contact 59 % of the run); contact_8_wheels_nonlinear 1.06 µs one wheel after
+//! another against 0.60 µs together (contact_8_wheels_nonlinear_together), suspension_elements
+//! 0.29 µs; run_nonlinear_3s 33.8 ms (89). Instructions per step went up (19 716 -> 20 135, the
+//! eight wheels' patch records cleared at once), the time down: the gain is overlap, not
+//! fewer instructions. Tried and dropped, no gain or slower: the suspension's tensions first
+//! and their sums after (in chunks, or coordinate by coordinate from a column form of the rows),
+//! rows padded to a fixed length of 5, hoisting the two divisions by the speed, a divergence
+//! test that skips the sum.
+//!
+//! The target of 100 is still not met: at 1.0 µs per step (1.25 µs now) with 0.52 µs outside
+//! the contact (constant-contact run; suspension 0.29 µs), the eight wheels would have to take
+//! 0.48 µs (0.73 µs now). Timing the passes inside a run: poses about 0.14 µs, lookups 0.37 µs,
+//! forces 0.23 µs for the eight wheels. What is left is the essential work per wheel (pose
+//! trigonometry, one candidate's trace point and rail height, Hertz, Kalker, Shen-Hedrick-Elkins
+//! and the moments); the next step would be the poses and forces as structure-of-arrays loops
+//! over the wheels for SIMD (estimated 0.1-0.15 µs, not enough alone).
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -66,6 +87,7 @@ use generator::motion::DeckMotion;
 use generator::records::{self, ComponentChoice};
 use generator::track::TrackParams;
 use generator::vehicle::model::{dof, N_DOF};
+use generator::vehicle::system::CarSystem;
 use generator::vehicle::{Prepared, SimConfig, SimpleContact, Vehicle};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 use rand::SeedableRng;
@@ -269,40 +291,23 @@ fn benches(c: &mut Criterion) {
     xs[dof::wheelset(0)] += 0.004;
     xs[dof::wheelset(0) + 3] += 0.001;
     let vel = [0.01; N_DOF];
+    // the wheelsets of `xs`, lateral velocity 0.01 m/s
+    let mut v_lat = [0.0; N_DOF];
+    (0..4).for_each(|k| v_lat[dof::wheelset(k)] = 0.01);
+    let ws: [WheelsetState; 4] =
+        std::array::from_fn(|k| CarSystem::<NonlinearContact>::wheelset_state(&xs, &v_lat, k));
     g.bench_function("contact_8_wheels_nonlinear", |b| {
         b.iter(|| {
             let mut s = 0.0;
-            for k in 0..4 {
-                let i = dof::wheelset(k);
-                let ws = WheelsetState {
-                    y: xs[i],
-                    z: xs[i + 1],
-                    phi: xs[i + 2],
-                    psi: xs[i + 3],
-                    vy: 0.01,
-                    ..Default::default()
-                };
+            for w in black_box(&ws) {
                 for side in [Side::Left, Side::Right] {
-                    s += nl
-                        .evaluate(side, black_box(&ws), &RailState::default(), 83.33)
-                        .force[2];
+                    s += nl.evaluate(side, w, &RailState::default(), 83.33).force[2];
                 }
             }
             s
         })
     });
     g.bench_function("contact_8_wheels_nonlinear_together", |b| {
-        let ws: [WheelsetState; 4] = std::array::from_fn(|k| {
-            let i = dof::wheelset(k);
-            WheelsetState {
-                y: xs[i],
-                z: xs[i + 1],
-                phi: xs[i + 2],
-                psi: xs[i + 3],
-                vy: 0.01,
-                ..Default::default()
-            }
-        });
         let mut out = [WheelResult::default(); 8];
         b.iter(|| {
             nl.evaluate_wheels(black_box(&ws), &[RailState::default(); 8], 83.33, &mut out);

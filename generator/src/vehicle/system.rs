@@ -3,7 +3,9 @@
 //! `M q'' = Q_gravity - sum_e F_e G_e + Q_contact(q, q', t)` for the 31 vehicle coordinates and
 //! `M_r q_r'' = F_rw - C_r (q_r' - Y_d') - K_r (q_r - Y_d)` for each rail coordinate (rail head
 //! moving with its wheel, based on the deck beneath it, [`crate::track`]). All wheels see the
-//! same deck motion (decoupled method). Evaluation is element by element and wheel by wheel;
+//! same deck motion (decoupled method). The suspension is evaluated element by element; the
+//! eight wheels' contacts together ([`WheelRail::evaluate_wheels`], which lets a model overlap
+//! their independent computations), their forces then summed wheel by wheel in a fixed order;
 //! nothing is allocated.
 
 use super::model::{dof, wheel_index, Model, N_DOF, N_WHEELS};
