@@ -241,20 +241,14 @@ impl ContactTable {
         qz: f64,
         out: &mut [Patch; 2],
     ) -> bool {
-        match self.locate(geom, pose, phi, qz, out) {
-            Located::Outside => false,
-            Located::Done => true,
-            Located::One(p) => {
-                one_candidate(geom, pose, qz, p, &mut out[0]);
-                true
-            }
-        }
+        let [found] = self.lookup_wheels(geom, [(pose, phi, qz)], std::array::from_mut(out));
+        found
     }
 
     /// [`ContactTable::lookup`] of several wheels, in two passes: first each wheel's cell and
     /// the decisions that depend on it (the general cases completed there), then the patch
     /// records of the wheels with one candidate, whose computations are independent of each
-    /// other and overlap in the processor. The results are those of `lookup` wheel by wheel.
+    /// other and overlap in the processor. [`ContactTable::lookup`] is this with one wheel.
     #[inline]
     pub fn lookup_wheels<const N: usize>(
         &self,

@@ -17,8 +17,8 @@ use crate::bridge::fem::FemBridge;
 use crate::integrate::SecondOrderSystem;
 use crate::track::{rail_base, DeckPose};
 use crate::vehicle::model::{dof, wheel_index, Model, N_DOF, N_WHEELS};
-use crate::vehicle::system::CarSystem;
-use crate::wheel_rail::{Side, WheelRail, WheelResult};
+use crate::vehicle::system::{rail_head, CarSystem};
+use crate::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 
 /// The deck beneath the train during one bridge step: the bridge state at its start and the
 /// ground motion.
@@ -246,28 +246,22 @@ impl<C: WheelRail> SecondOrderSystem for Train<'_, C> {
             for k in 0..4 {
                 let pose = self.deck.pose(self.wheelset_position(c, k, t), t);
                 self.poses[c][k] = pose;
-                let ws = CarSystem::<C>::wheelset_state(xs, vs, k);
+                for side in [Side::Left, Side::Right] {
+                    base[wheel_index(k, side)] = rail_base(&m.track, &pose, side);
+                }
+            }
+            let wss: [WheelsetState; 4] =
+                std::array::from_fn(|k| CarSystem::<C>::wheelset_state(xs, vs, k));
+            let rails: [RailState; N_WHEELS] =
+                std::array::from_fn(|w| rail_head(m, &base[w], xs, vs, w));
+            // the car's wheels together (as CarSystem), then their sums in wheel order
+            self.contact
+                .evaluate_wheels(&wss, &rails, self.speed, &mut self.results[c]);
+            for k in 0..4 {
                 let i = dof::wheelset(k);
                 for side in [Side::Left, Side::Right] {
                     let w = wheel_index(k, side);
-                    base[w] = rail_base(&m.track, &pose, side);
-                    let rail = if m.track.rigid {
-                        crate::wheel_rail::RailState {
-                            y: base[w][0],
-                            z: base[w][1],
-                            vy: base[w][2],
-                            vz: base[w][3],
-                        }
-                    } else {
-                        let r = dof::rail(w);
-                        crate::wheel_rail::RailState {
-                            y: xs[r],
-                            z: xs[r + 1],
-                            vy: vs[r],
-                            vz: vs[r + 1],
-                        }
-                    };
-                    let res = self.contact.evaluate(side, &ws, &rail, self.speed);
+                    let res = &self.results[c][w];
                     q[i] += res.force[1];
                     q[i + 1] += res.force[2];
                     q[i + 2] += res.moment[0];
@@ -275,7 +269,6 @@ impl<C: WheelRail> SecondOrderSystem for Train<'_, C> {
                     let r = dof::rail(w);
                     q[r] = res.rail_force[0];
                     q[r + 1] = res.rail_force[1];
-                    self.results[c][w] = res;
                 }
             }
             let ac = &mut a[c * N_DOF..(c + 1) * N_DOF];

@@ -15,6 +15,29 @@ use crate::motion::DeckMotion;
 use crate::track::{rail_base, DeckPose};
 use crate::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 
+/// Rail head state under wheel `w` of a car of `model` in state `x`, `v` (one car's
+/// coordinates), its rail base being `base` (`[y, z, vy, vz]`): the base itself on a rigid
+/// track, else the wheel's rail oscillator.
+#[inline]
+pub fn rail_head(model: &Model, base: &[f64; 4], x: &[f64], v: &[f64], w: usize) -> RailState {
+    if model.track.rigid {
+        RailState {
+            y: base[0],
+            z: base[1],
+            vy: base[2],
+            vz: base[3],
+        }
+    } else {
+        let r = dof::rail(w);
+        RailState {
+            y: x[r],
+            z: x[r + 1],
+            vy: v[r],
+            vz: v[r + 1],
+        }
+    }
+}
+
 /// The vehicle on its track, driven by an optional deck motion, as a [`SecondOrderSystem`].
 pub struct CarSystem<'a, C: WheelRail> {
     /// Assembled model.
@@ -89,23 +112,7 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
     /// Rail head state under wheel `w` (the base itself on a rigid track).
     #[inline]
     pub fn rail_state(&self, x: &[f64], v: &[f64], w: usize) -> RailState {
-        if self.model.track.rigid {
-            let b = self.base[w];
-            RailState {
-                y: b[0],
-                z: b[1],
-                vy: b[2],
-                vz: b[3],
-            }
-        } else {
-            let r = dof::rail(w);
-            RailState {
-                y: x[r],
-                z: x[r + 1],
-                vy: v[r],
-                vz: v[r + 1],
-            }
-        }
+        rail_head(self.model, &self.base[w], x, v, w)
     }
 
     /// Height of wheel `w` at its nominal rolling circle relative to the rail head beneath it,
@@ -113,7 +120,7 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
     #[inline]
     pub fn wheel_height(&self, x: &[f64], w: usize) -> f64 {
         let k = w / 2;
-        let sg = if w.is_multiple_of(2) { 1.0 } else { -1.0 };
+        let sg = Side::of_wheel(w).sign();
         let i = dof::wheelset(k);
         let zr = if self.model.track.rigid {
             self.base[w][1]
