@@ -241,14 +241,22 @@ impl ContactTable {
         qz: f64,
         out: &mut [Patch; 2],
     ) -> bool {
-        let [found] = self.lookup_wheels(geom, [(pose, phi, qz)], std::array::from_mut(out));
-        found
+        match self.locate(geom, pose, phi, qz, out) {
+            Located::Outside => false,
+            Located::Done => true,
+            Located::One(p) => {
+                one_candidate(geom, pose, qz, p, &mut out[0]);
+                true
+            }
+        }
     }
 
     /// [`ContactTable::lookup`] of several wheels, in two passes: first each wheel's cell and
     /// the decisions that depend on it (the general cases completed there), then the patch
     /// records of the wheels with one candidate, whose computations are independent of each
-    /// other and overlap in the processor. [`ContactTable::lookup`] is this with one wheel.
+    /// other and overlap in the processor. The results are those of [`ContactTable::lookup`]
+    /// wheel by wheel (the same `locate` and `one_candidate`; `lookup` keeps its own two-line
+    /// match because going through this with one wheel made a single lookup 25 % slower).
     #[inline]
     pub fn lookup_wheels<const N: usize>(
         &self,
