@@ -530,7 +530,7 @@ impl NonlinearContact {
     }
 
     /// Pose of a left wheel in its rail frame.
-    #[inline]
+    #[inline(always)]
     fn pose(&self, ws: &WheelsetState, rail: &RailState) -> Pose {
         let (sf, cf) = sin_cos(ws.phi);
         let (sy, cy) = sin_cos(ws.psi);
@@ -595,7 +595,7 @@ impl NonlinearContact {
     }
 
     /// Forces of a left wheel at `pose` from its patch records `pats`.
-    #[inline]
+    #[inline(always)]
     fn forces_left(
         &self,
         pose: &Pose,
