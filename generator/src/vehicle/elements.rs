@@ -255,6 +255,17 @@ impl Element {
         }
     }
 
+    /// Elastic tension (N) at elongation `d`, ignoring dampers and internal states (exact for
+    /// the stopper and springs; zero for a Maxwell element).
+    #[inline]
+    pub fn static_tension(&self, d: f64) -> f64 {
+        match self.law {
+            Law::KelvinVoigt { k, preload, .. } => preload + k * d,
+            Law::Maxwell { .. } => 0.0,
+            Law::Gap { gap, k } => gap_force(d, gap, k),
+        }
+    }
+
     /// Tension (N) at elongation `d`, rate `dv`, internal states `s`; writes the rate of its
     /// internal state (if any) to `sdot`.
     #[inline]

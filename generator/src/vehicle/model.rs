@@ -16,7 +16,7 @@
 //! spring, car/8 + frame/4 per axle box), so the nominal geometry is in equilibrium apart from
 //! the contact and rail compression, which [`super::equilibrium`] solves for.
 
-use super::elements::{gap_force, DamperLaw, Element, Kind, Law, PAD};
+use super::elements::{DamperLaw, Element, Kind, Law, PAD};
 use super::params::Vehicle;
 use crate::track::{RailOscillators, TrackParams};
 use crate::wheel_rail::Side;
@@ -418,13 +418,7 @@ impl Model {
     #[inline]
     pub fn element_tension_static(&self, i: usize, x: &[f64]) -> f64 {
         let el = &self.elements[i];
-        let zero = [0.0; N_DOF];
-        let d = el.elongation(x, &zero).0;
-        match el.law {
-            Law::KelvinVoigt { k, preload, .. } => preload + k * d,
-            Law::Maxwell { .. } => 0.0,
-            Law::Gap { gap, k } => gap_force(d, gap, k),
-        }
+        el.static_tension(el.elongation(x, x).0)
     }
 
     /// Linear stiffness and damping of the suspension, `K = sum k G G^T`, `C = sum c G G^T`

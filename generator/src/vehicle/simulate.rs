@@ -296,8 +296,9 @@ impl<C: WheelRail> Prepared<'_, C> {
             let mut defl = [0.0; 2];
             for (j, s) in self.model.stoppers.iter().enumerate() {
                 if let Some(i) = *s {
-                    stop[j] = self.model.element_tension_static(i, x);
-                    defl[j] = self.model.elements[i].elongation(x, x).0;
+                    let el = &self.model.elements[i];
+                    defl[j] = el.elongation(x, x).0;
+                    stop[j] = el.static_tension(defl[j]);
                     max_stop = max_stop.max(stop[j].abs());
                 }
             }
