@@ -384,8 +384,9 @@ impl Model {
         base: &[[f64; 4]; N_WHEELS],
         a: &mut [f64],
     ) {
-        for i in 0..N_VEHICLE {
-            a[i] = q[i] / self.mass[i];
+        // zipped (no bounds checks), so that the divisions go in vector registers
+        for ((ai, qi), mi) in a[..N_VEHICLE].iter_mut().zip(q).zip(&self.mass) {
+            *ai = qi / mi;
         }
         for (w, b) in base.iter().enumerate() {
             let r = dof::rail(w);
