@@ -293,6 +293,42 @@ struct Pose {
     qz: f64,
 }
 
+/// `sin` and `cos` of a wheelset's roll (`sf`, `cf`) and yaw (`sy`, `cy`).
+#[derive(Debug, Clone, Copy)]
+struct Trig {
+    sf: f64,
+    cf: f64,
+    sy: f64,
+    cy: f64,
+}
+
+impl Trig {
+    #[inline(always)]
+    fn of(ws: &WheelsetState) -> Trig {
+        let (sf, cf) = sin_cos(ws.phi);
+        let (sy, cy) = sin_cos(ws.psi);
+        Trig { sf, cf, sy, cy }
+    }
+
+    /// `Trig::of` the mirrored wheelset (roll and yaw negated) from `self = Trig::of(ws)`: the
+    /// series of [`sin_cos`] are odd in `x` and even through `x * x`, so below 0.25 negating the
+    /// sines gives the same bits; above, they are computed again.
+    #[inline(always)]
+    fn mirrored(self, ws: &WheelsetState) -> Trig {
+        if ws.phi.abs() < 0.25 && ws.psi.abs() < 0.25 {
+            Trig {
+                sf: -self.sf,
+                sy: -self.sy,
+                ..self
+            }
+        } else {
+            let (sf, cf) = sin_cos(-ws.phi);
+            let (sy, cy) = sin_cos(-ws.psi);
+            Trig { sf, cf, sy, cy }
+        }
+    }
+}
+
 /// `(sin x, cos x)`, by Taylor series for small `|x|` (error < 1e-16 for |x| < 0.25).
 #[inline(always)]
 fn sin_cos(x: f64) -> (f64, f64) {
@@ -532,8 +568,13 @@ impl NonlinearContact {
     /// Pose of a left wheel in its rail frame.
     #[inline(always)]
     fn pose(&self, ws: &WheelsetState, rail: &RailState) -> Pose {
-        let (sf, cf) = sin_cos(ws.phi);
-        let (sy, cy) = sin_cos(ws.psi);
+        self.pose_with(ws, rail, Trig::of(ws))
+    }
+
+    /// [`NonlinearContact::pose`] with the sines and cosines of `ws`'s roll and yaw given.
+    #[inline(always)]
+    fn pose_with(&self, ws: &WheelsetState, rail: &RailState, trig: Trig) -> Pose {
+        let Trig { sf, cf, sy, cy } = trig;
         let l = [-cf * sy, cf * cy, sf];
         let (ca, sa) = (self.cos_a, self.sin_a);
         let wy = ws.y + self.b0 * l[1] - self.rail_y0 - rail.y;
@@ -782,7 +823,15 @@ impl WheelRail for NonlinearContact {
     ) {
         let mirrored: [(WheelsetState, RailState); 8] =
             std::array::from_fn(|w| mirror_if_right(Side::of_wheel(w), &ws[w / 2], &rails[w]));
-        let poses: [Pose; 8] = std::array::from_fn(|w| self.pose(&mirrored[w].0, &mirrored[w].1));
+        // each wheelset's roll and yaw trigonometry once, for its left and (mirrored) right wheel
+        let left: [Trig; 4] = std::array::from_fn(|k| Trig::of(&ws[k]));
+        let poses: [Pose; 8] = std::array::from_fn(|w| {
+            let trig = match Side::of_wheel(w) {
+                Side::Left => left[w / 2],
+                Side::Right => left[w / 2].mirrored(&ws[w / 2]),
+            };
+            self.pose_with(&mirrored[w].0, &mirrored[w].1, trig)
+        });
         let mut pats = [[[0.0; NF]; 2]; 8];
         let found = match &self.table {
             Some(t) => t.lookup_wheels(
@@ -833,12 +882,14 @@ mod tests {
         };
         let (mut flange, mut lifted, mut patches) = (0, 0, 0);
         for m in [model.clone(), model.without_tables()] {
-            for _ in 0..60 {
+            // 60 running poses, then 30 with roll and yaw in the other branches of `sin_cos`
+            for i in 0..90 {
+                let ang = [0.004, 0.004, 0.05, 0.4][if i < 60 { 0 } else { 2 + i % 2 }];
                 let ws: [WheelsetState; 4] = std::array::from_fn(|_| WheelsetState {
                     y: rnd(0.012),
                     z: rnd(3e-4) - 1e-4,
-                    phi: rnd(0.004),
-                    psi: rnd(0.004),
+                    phi: rnd(ang),
+                    psi: rnd(ang),
                     vy: rnd(0.3),
                     vz: rnd(0.05),
                     vphi: rnd(0.1),
@@ -867,6 +918,36 @@ mod tests {
             flange > 20 && lifted > 20 && patches > 400,
             "{flange} {lifted} {patches}"
         );
+    }
+
+    /// The right wheel's trigonometry from the left wheel's is the one computed for the mirrored
+    /// wheelset, to the bit, in every branch of `sin_cos` and at its thresholds.
+    #[test]
+    fn mirrored_trig_is_the_trig_of_the_mirrored_wheelset() {
+        let mut angles: Vec<f64> = (-400..=400).map(|k| k as f64 * 1.3e-3).collect();
+        for b in [0.02f64, 0.25] {
+            for d in [-1, 0, 1] {
+                let x = f64::from_bits((b.to_bits() as i64 + d) as u64);
+                angles.extend([x, -x]);
+            }
+        }
+        let mut checked = 0;
+        for &phi in &angles {
+            for &psi in angles.iter().step_by(37) {
+                let ws = WheelsetState {
+                    phi,
+                    psi,
+                    ..WheelsetState::default()
+                };
+                let (m, _) = mirror_if_right(Side::Right, &ws, &RailState::default());
+                let (a, b) = (Trig::of(&ws).mirrored(&ws), Trig::of(&m));
+                for (x, y) in [(a.sf, b.sf), (a.cf, b.cf), (a.sy, b.sy), (a.cy, b.cy)] {
+                    assert_eq!(x.to_bits(), y.to_bits(), "phi {phi} psi {psi}");
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 10_000, "{checked}");
     }
 
     #[test]
