@@ -34,6 +34,7 @@ impl DeckMotion {
 
     /// Linear interpolation at time `t` (s); zero before the start, the last value held after
     /// the end for displacement, zero velocity and acceleration after the end.
+    #[inline]
     pub fn at(&self, t: f64) -> DeckSample {
         let n = self.lateral.len();
         if n == 0 || t < 0.0 || self.dt.is_nan() || self.dt <= 0.0 {

@@ -268,7 +268,7 @@ impl Element {
 
     /// Tension (N) at elongation `d`, rate `dv`, internal states `s`; writes the rate of its
     /// internal state (if any) to `sdot`.
-    #[inline]
+    #[inline(always)]
     pub fn tension(&self, d: f64, dv: f64, s: &[f64], sdot: &mut [f64]) -> f64 {
         match self.law {
             Law::KelvinVoigt { k, preload, damper } => preload + k * d + damper.force(dv),

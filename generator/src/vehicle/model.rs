@@ -375,7 +375,7 @@ impl Model {
     /// (suspension, gravity and contact; on a rail coordinate the contact force on the rail),
     /// the state `x`, `v` and the rail bases `base` (`[y, z, vy, vz]` per wheel): `q / m` for the
     /// vehicle, the oscillators' own law for the rails (zero on a rigid track).
-    #[inline]
+    #[inline(always)]
     pub fn accelerations(
         &self,
         x: &[f64],
