@@ -78,6 +78,46 @@
 //! trigonometry, one candidate's trace point and rail height, Hertz, Kalker, Shen-Hedrick-Elkins
 //! and the moments); the next step would be the poses and forces as structure-of-arrays loops
 //! over the wheels for SIMD (estimated 0.1-0.15 µs, not enough alone).
+//!
+//! Build settings and the last bit-exact steps (`perf_check` output unchanged after each; the
+//! FEMA campaign rerun with the final binary reproduced every committed table and report byte
+//! for byte). Idle machine; the wall times are best of 5 of 3 runs with the builds alternated,
+//! measured with the `rtf` example (`cargo run --release -p generator --example rtf`), a binary
+//! that runs only this case:
+//!
+//! | step | FEMA 1 | real-time factor |
+//! |---|---|---|
+//! | start of the session (no LTO) | 0.401 s | 80 |
+//! | fat LTO, one codegen unit (`[profile.release]`) | 0.362 s | 88 |
+//! | `pose` and `forces_left` always inlined into the wheel passes | 0.346 s | 92.5 |
+//! | stoppers: one elongation each, no zeroed velocity array | 0.339 s | 94.4 |
+//! | `q / m` zipped so that the divisions are vectorised | 0.334 s | 95.6 |
+//! | each wheelset's trigonometry once for both wheels | 0.329 s | 97.2 |
+//! | the same code for the build machine's processor (`target-cpu=native`, AVX-512) | 0.309 s | 103.5 |
+//! | `Element::tension`, `Model::accelerations` always inlined (for the generator binary) | 0.310 s | 103.2 |
+//!
+//! (`target-cpu=x86-64-v3`, AVX2 and FMA: 0.321 s, 99.7; x86-64-v2: no gain over the baseline.
+//! Rust does not fuse or reorder floating-point operations, so all of these give the same bits.)
+//! This bench binary is slower than that example by about 5 % with the same code: it also holds
+//! the simple and constant contacts, and with three instances of the time loop the compiler
+//! inlines differently (`evaluate_wheels` and the suspension loop stay separate functions here;
+//! forcing them inline made the example slower and this bench no faster). The generator binary,
+//! which runs the campaigns, holds several instances too: there even the suspension element's
+//! `tension` and the accelerations had stayed separate functions; always inlining them took a
+//! reduced FEMA campaign (2 records x 2 frequencies, one thread) from 6.60 to 6.37 s of CPU
+//! (best of 3 alternated), and left the example as it was; the whole FEMA campaign at two
+//! threads took 1,568 s of CPU (1,851 s with the previous release, the same bytes). This bench
+//! with the default build (`target-cpu=native`): FEMA 1 best of 3 0.325-0.328 s (real-time factor
+//! 97.4-98.5), criterion mean 327-339 ms, constant contact 0.139-0.141 s (contact 57 % of the run),
+//! run_nonlinear_3s 27.75 ms (108), contact_8_wheels_nonlinear 648 ns one wheel after another and
+//! 453 ns together, suspension_elements 285 ns. Built for any x86-64 (`RUSTFLAGS=`): FEMA 1 best
+//! of 3 0.355 s (90.1), criterion mean 366.7 ms (87.3), constant contact 0.147 s,
+//! contact_8_wheels 878 / 494 ns, suspension_elements 287 ns. Tried and dropped (measured, no gain
+//! or slower): resetting only the used fields of a wheel's result, the patch records kept padded
+//! through the forces, the two speed divisions hoisted again, the nearest node chosen by selects
+//! instead of branches, the forces in three passes (kinematics, creep, sums; 6 % slower: the
+//! stores of the intermediate records cost more than the overlap gained), the pose arrays filled
+//! in loops instead of `array::from_fn`.
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -1,0 +1,63 @@
+//! The vehicle's real-time factor on the benchmark case alone: FEMA P695 far-field record 1
+//! (first component) scaled to PGA 2 m/s² on the campaign's 2 Hz, 5 % SDOF bridge, full model
+//! with the nonlinear contact, dt = 0.1 ms, the campaign's run settings. The same case as the
+//! `vehicle_fema1_pga2_2hz` bench, in a binary that holds only this instance of the time loop
+//! (the bench binary also holds the simplified contacts, which changes how the compiler inlines
+//! it; see the notes in `benches/vehicle.rs`). Prints the best of `N` runs (default 3).
+//!
+//! Run: `cargo run --release -p generator --example rtf [N]` (from the workspace root; needs
+//! `../shared/records/fema-p695-far-field`, else it says so and exits).
+use generator::bridge::{deck_motion, Sdof};
+use generator::contact::{ContactConfig, NonlinearContact};
+use generator::records::{self, ComponentChoice};
+use generator::track::TrackParams;
+use generator::vehicle::{Prepared, SimConfig, Vehicle};
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn main() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("..")
+        .join("shared")
+        .join("records")
+        .join("fema-p695-far-field");
+    if !dir.is_dir() {
+        eprintln!("notice: ../shared/records/fema-p695-far-field not found; nothing to time");
+        return;
+    }
+    let n: usize = match std::env::args().nth(1).map(|s| s.parse()) {
+        None => 3,
+        Some(Ok(n)) if n > 0 => n,
+        Some(_) => {
+            eprintln!("usage: rtf [N]   (N runs, at least 1)");
+            std::process::exit(2);
+        }
+    };
+    let recs = records::read_folder(&dir, ComponentChoice::First).expect("FEMA records");
+    let r = recs[0].scaled_to_pga(1.0);
+    let acc: Vec<f64> = r.acc.iter().map(|a| a * 2.0).collect();
+    let deck = deck_motion(&Sdof::from_frequency(2.0, 0.05), &acc, r.dt);
+    let vehicle = Vehicle::default_set();
+    let contact = NonlinearContact::new(&ContactConfig::default()).expect("contact");
+    let prepared =
+        Prepared::new(&vehicle, &TrackParams::default(), &contact, 300.0 / 3.6).expect("prepared");
+    let cfg = SimConfig::default();
+    let mut best = f64::INFINITY;
+    let mut res = None;
+    for _ in 0..n {
+        let t0 = Instant::now();
+        let out = prepared.run(Some(&deck), &cfg);
+        best = best.min(t0.elapsed().as_secs_f64());
+        res = Some(out);
+    }
+    let Some(res) = res else { return };
+    println!(
+        "{}: {:.2} s simulated, max lift {:.3} mm; best of {n}: {:.3} s, real-time factor {:.1}",
+        r.name,
+        res.time,
+        res.max_lift * 1e3,
+        best,
+        res.time / best
+    );
+}
