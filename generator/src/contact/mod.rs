@@ -322,9 +322,11 @@ impl Trig {
                 ..self
             }
         } else {
-            let (sf, cf) = sin_cos(-ws.phi);
-            let (sy, cy) = sin_cos(-ws.psi);
-            Trig { sf, cf, sy, cy }
+            Trig::of(&WheelsetState {
+                phi: -ws.phi,
+                psi: -ws.psi,
+                ..*ws
+            })
         }
     }
 }
@@ -884,7 +886,7 @@ mod tests {
         for m in [model.clone(), model.without_tables()] {
             // 60 running poses, then 30 with roll and yaw in the other branches of `sin_cos`
             for i in 0..90 {
-                let ang = [0.004, 0.004, 0.05, 0.4][if i < 60 { 0 } else { 2 + i % 2 }];
+                let ang = if i < 60 { 0.004 } else { [0.05, 0.4][i % 2] };
                 let ws: [WheelsetState; 4] = std::array::from_fn(|_| WheelsetState {
                     y: rnd(0.012),
                     z: rnd(3e-4) - 1e-4,

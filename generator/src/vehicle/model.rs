@@ -414,14 +414,6 @@ impl Model {
         el.tension(d, dv, s, &mut sd)
     }
 
-    /// Elastic tension (N) of element `i` at `x`, ignoring dampers and internal states (exact
-    /// for the stopper and springs; zero for a Maxwell element).
-    #[inline]
-    pub fn element_tension_static(&self, i: usize, x: &[f64]) -> f64 {
-        let el = &self.elements[i];
-        el.static_tension(el.elongation(x, x).0)
-    }
-
     /// Linear stiffness and damping of the suspension, `K = sum k G G^T`, `C = sum c G G^T`
     /// (31 x 31 vehicle block embedded in `N_DOF x N_DOF`).
     pub fn suspension_kc(&self) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
