@@ -120,11 +120,12 @@
 //! in loops instead of `array::from_fn`.
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
+#[path = "common/fema_case.rs"]
+mod fema_case;
+
 use criterion::{criterion_group, criterion_main, Criterion};
-use generator::bridge::{deck_motion, Sdof};
 use generator::contact::{ContactConfig, NonlinearContact};
 use generator::motion::DeckMotion;
-use generator::records::{self, ComponentChoice};
 use generator::track::TrackParams;
 use generator::vehicle::model::{dof, N_DOF};
 use generator::vehicle::system::CarSystem;
@@ -133,7 +134,6 @@ use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetSta
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 use std::hint::black_box;
-use std::path::PathBuf;
 use std::time::Instant;
 
 /// Simulated seconds per iteration.
@@ -190,30 +190,18 @@ fn bridge_deck(duration: f64) -> DeckMotion {
     d
 }
 
-/// The deck motion of the case, as the campaign builds it: FEMA P695 far-field record 1
-/// (first component, `../shared/records/fema-p695-far-field` beside the workspace) scaled to
-/// PGA 1 m/s² and then by 2, through the 2 Hz, 5 % SDOF bridge. `None` (with a notice) when the
-/// folder is missing.
+/// The deck motion of the case ([`fema_case::fema1_deck`]); `None` (with a notice) when
+/// the FEMA folder is missing or unreadable.
 fn fema_deck() -> Option<(String, DeckMotion)> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join("..")
-        .join("shared")
-        .join("records")
-        .join("fema-p695-far-field");
-    if !dir.is_dir() {
+    let Some(dir) = fema_case::fema_dir() else {
         eprintln!(
             "notice: ../shared/records/fema-p695-far-field not found; skipping the FEMA bench"
         );
         return None;
-    }
-    let recs = records::read_folder(&dir, ComponentChoice::First).ok()?;
-    let r = recs.first()?.scaled_to_pga(1.0);
-    let acc: Vec<f64> = r.acc.iter().map(|a| a * 2.0).collect();
-    Some((
-        r.name.clone(),
-        deck_motion(&Sdof::from_frequency(2.0, 0.05), &acc, r.dt),
-    ))
+    };
+    fema_case::fema1_deck(&dir)
+        .map_err(|e| eprintln!("notice: {e}; skipping the FEMA bench"))
+        .ok()
 }
 
 /// Best of `n` wall times (s) of `f`.

@@ -5,13 +5,15 @@
 //!
 //! Run: `cargo run --release -p generator --example perf_check > before.txt` (from the workspace
 //! root; needs `../shared/records/fema-p695-far-field`, else it says so and exits).
+#[path = "../benches/common/fema_case.rs"]
+mod fema_case;
+
 use generator::bridge::{deck_motion, Sdof};
 use generator::contact::{ContactConfig, NonlinearContact};
 use generator::irregularity::{IrregularitySettings, TrackIrregularity};
 use generator::records::{self, ComponentChoice};
 use generator::track::TrackParams;
 use generator::vehicle::{Histories, Prepared, SimConfig, Vehicle};
-use std::path::PathBuf;
 use std::sync::Arc;
 
 /// FNV-1a over the bits of every recorded value.
@@ -38,16 +40,10 @@ fn hash_histories(h: &Histories) -> u64 {
 }
 
 fn main() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join("..")
-        .join("shared")
-        .join("records")
-        .join("fema-p695-far-field");
-    if !dir.is_dir() {
+    let Some(dir) = fema_case::fema_dir() else {
         eprintln!("notice: ../shared/records/fema-p695-far-field not found; nothing to check");
         return;
-    }
+    };
     let recs: Vec<_> = records::read_folder(&dir, ComponentChoice::First)
         .expect("FEMA records")
         .into_iter()

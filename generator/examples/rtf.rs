@@ -7,25 +7,19 @@
 //!
 //! Run: `cargo run --release -p generator --example rtf [N]` (from the workspace root; needs
 //! `../shared/records/fema-p695-far-field`, else it says so and exits).
-use generator::bridge::{deck_motion, Sdof};
+#[path = "../benches/common/fema_case.rs"]
+mod fema_case;
+
 use generator::contact::{ContactConfig, NonlinearContact};
-use generator::records::{self, ComponentChoice};
 use generator::track::TrackParams;
 use generator::vehicle::{Prepared, SimConfig, Vehicle};
-use std::path::PathBuf;
 use std::time::Instant;
 
 fn main() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join("..")
-        .join("shared")
-        .join("records")
-        .join("fema-p695-far-field");
-    if !dir.is_dir() {
+    let Some(dir) = fema_case::fema_dir() else {
         eprintln!("notice: ../shared/records/fema-p695-far-field not found; nothing to time");
         return;
-    }
+    };
     let n: usize = match std::env::args().nth(1).map(|s| s.parse()) {
         None => 3,
         Some(Ok(n)) if n > 0 => n,
@@ -34,10 +28,13 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let recs = records::read_folder(&dir, ComponentChoice::First).expect("FEMA records");
-    let r = recs[0].scaled_to_pga(1.0);
-    let acc: Vec<f64> = r.acc.iter().map(|a| a * 2.0).collect();
-    let deck = deck_motion(&Sdof::from_frequency(2.0, 0.05), &acc, r.dt);
+    let (name, deck) = match fema_case::fema1_deck(&dir) {
+        Ok(case) => case,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    };
     let vehicle = Vehicle::default_set();
     let contact = NonlinearContact::new(&ContactConfig::default()).expect("contact");
     let prepared =
@@ -54,7 +51,7 @@ fn main() {
     let Some(res) = res else { return };
     println!(
         "{}: {:.2} s simulated, max lift {:.3} mm; best of {n}: {:.3} s, real-time factor {:.1}",
-        r.name,
+        name,
         res.time,
         res.max_lift * 1e3,
         best,
