@@ -261,6 +261,11 @@ pub struct ModesArgs {
     /// Number of modes printed.
     #[arg(long, default_value_t = 20)]
     pub count: usize,
+    /// Lateral stoppers: `open` (in their free gap, no stiffness) or `closed` (linearised
+    /// about a closed stopper: its stiffness acts both ways, as when the car body rocks
+    /// against it).
+    #[arg(long, default_value = "open", value_parser = ["open", "closed"])]
+    pub stopper: String,
     /// Write all modes and shapes as CSV.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -268,7 +273,10 @@ pub struct ModesArgs {
 
 /// Runs `generator modes`.
 pub fn run_modes(a: ModesArgs) -> Result<(), CliError> {
-    let v = vehicle(&a.vehicle)?;
+    let mut v = vehicle(&a.vehicle)?;
+    if a.stopper == "closed" {
+        v = v.with_stopper_closed();
+    }
     let c = contact()?;
     let p = Prepared::new(&v, &TrackParams::default(), &c, a.speed / 3.6).map_err(vehicle_err)?;
     let sys = track_matrices(&p);
@@ -289,6 +297,19 @@ pub fn run_modes(a: ModesArgs) -> Result<(), CliError> {
             m.frequency,
             m.dominant,
             top.join(", ")
+        );
+    }
+    println!(
+        "car-body sway modes (stopper {}), roll centre above the rail top:",
+        a.stopper
+    );
+    for s in crate::vehicle::modes::sway_modes(&ms, v.car.height) {
+        println!(
+            "  {:.3} Hz: {} sway, roll centre {:.2} m ({:.0} % of the modal energy in car lateral and roll)",
+            s.frequency,
+            if s.roll_centre < v.car.height { "lower" } else { "upper" },
+            s.roll_centre,
+            s.share * 100.0
         );
     }
     if let Some(path) = &a.csv {

@@ -18,7 +18,7 @@
 use super::params::DamperCurve;
 
 /// Maximum number of knees of a damper law.
-pub const MAX_KNEES: usize = 4;
+pub const MAX_KNEES: usize = 6;
 /// Maximum number of non-zero entries of an element's `G`.
 pub const MAX_G: usize = 10;
 /// Length of the padded coordinate arrays of the element loop (a power of two above `N_DOF`).
@@ -111,6 +111,22 @@ impl DamperLaw {
     pub fn is_zero(&self) -> bool {
         self.n == 0 && self.slope == 0.0
     }
+
+    /// Integral of the law from 0 to `x >= 0` (J, when the law is a spring's force against
+    /// deflection): the stored energy of a spring with this characteristic.
+    pub fn energy(&self, x: f64) -> f64 {
+        let (mut v0, mut f0, mut e) = (0.0, 0.0, 0.0);
+        for i in 0..self.n {
+            if x <= self.v[i] {
+                let f = f0 + (self.f[i] - f0) * (x - v0) / (self.v[i] - v0);
+                return e + 0.5 * (f0 + f) * (x - v0);
+            }
+            e += 0.5 * (f0 + self.f[i]) * (self.v[i] - v0);
+            v0 = self.v[i];
+            f0 = self.f[i];
+        }
+        e + f0 * (x - v0) + 0.5 * self.slope * (x - v0) * (x - v0)
+    }
 }
 
 /// Constitutive law of an element; tension `F` as a function of elongation and rate.
@@ -135,13 +151,15 @@ pub enum Law {
         /// Index of the internal state.
         state: usize,
     },
-    /// Free gap then linear spring: `F = k (delta - gap)` for `delta > gap`,
-    /// `k (delta + gap)` for `delta < -gap`, else 0.
+    /// Free gap then a spring: `F = spring(delta - gap)` for `delta > gap`,
+    /// `spring(delta + gap)` for `delta < -gap`, else 0; `spring` is odd and piecewise linear
+    /// (a linear stopper is `k` times the deflection beyond the gap).
     Gap {
         /// Free gap (m).
         gap: f64,
-        /// Stiffness beyond the gap (N/m).
-        k: f64,
+        /// Force against the deflection beyond the gap (the same table type as a damper law,
+        /// with deflection in place of velocity).
+        spring: DamperLaw,
     },
 }
 
@@ -160,14 +178,14 @@ pub enum Kind {
     AntiRoll,
 }
 
-/// Tension of the stopper law at elongation `d`: `k (d - gap)` beyond `gap`, `k (d + gap)` below
-/// `-gap`, zero within the free play.
+/// Tension of the stopper law at elongation `d`: `spring(d - gap)` beyond `gap`,
+/// `spring(d + gap)` below `-gap`, zero within the free play.
 #[inline]
-pub fn gap_force(d: f64, gap: f64, k: f64) -> f64 {
+pub fn gap_force(d: f64, gap: f64, spring: &DamperLaw) -> f64 {
     if d > gap {
-        k * (d - gap)
+        spring.force(d - gap)
     } else if d < -gap {
-        k * (d + gap)
+        spring.force(d + gap)
     } else {
         0.0
     }
@@ -262,7 +280,7 @@ impl Element {
         match self.law {
             Law::KelvinVoigt { k, preload, .. } => preload + k * d,
             Law::Maxwell { .. } => 0.0,
-            Law::Gap { gap, k } => gap_force(d, gap, k),
+            Law::Gap { gap, spring } => gap_force(d, gap, &spring),
         }
     }
 
@@ -281,7 +299,7 @@ impl Element {
                 sdot[state] = damper.velocity(f);
                 f
             }
-            Law::Gap { gap, k } => gap_force(d, gap, k),
+            Law::Gap { gap, spring } => gap_force(d, gap, &spring),
         }
     }
 
@@ -293,10 +311,7 @@ impl Element {
             Law::Maxwell {
                 k_series, state, ..
             } => 0.5 * k_series * (d - s[state]).powi(2),
-            Law::Gap { gap, k } => {
-                let e = (d.abs() - gap).max(0.0);
-                0.5 * k * e * e
-            }
+            Law::Gap { gap, spring } => spring.energy((d.abs() - gap).max(0.0)),
         }
     }
 
@@ -306,7 +321,14 @@ impl Element {
         match self.law {
             Law::KelvinVoigt { k, damper, .. } => (k, damper.initial_slope()),
             Law::Maxwell { damper, .. } => (0.0, damper.initial_slope()),
-            Law::Gap { gap, k } => (if gap > 0.0 { 0.0 } else { k }, 0.0),
+            Law::Gap { gap, spring } => (
+                if gap > 0.0 {
+                    0.0
+                } else {
+                    spring.initial_slope()
+                },
+                0.0,
+            ),
         }
     }
 }
@@ -331,7 +353,13 @@ mod tests {
 
     #[test]
     fn gap_element_engages_beyond_gap() {
-        let e = Element::new(Law::Gap { gap: 0.04, k: 5e6 }, Kind::Stopper(0));
+        let e = Element::new(
+            Law::Gap {
+                gap: 0.04,
+                spring: DamperLaw::linear(5e6),
+            },
+            Kind::Stopper(0),
+        );
         let mut sd = [0.0; 0];
         assert_eq!(e.tension(0.039, 0.0, &[], &mut sd), 0.0);
         assert!((e.tension(0.05, 0.0, &[], &mut sd) - 5e4).abs() < 1e-9);

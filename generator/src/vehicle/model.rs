@@ -146,6 +146,96 @@ fn point_element(
     el
 }
 
+/// A Maxwell element of `d` with the next internal state.
+fn maxwell(d: &super::params::SeriesDamper, n_internal: &mut usize) -> Law {
+    let law = Law::Maxwell {
+        k_series: d.k_series,
+        damper: DamperLaw::from_curve(&d.damper),
+        state: *n_internal,
+    };
+    *n_internal += 1;
+    law
+}
+
+/// Rotation coordinates `(roll, pitch)` of a body (a wheelset has no pitch coordinate).
+fn rotations(body: Body) -> (usize, Option<usize>) {
+    match body {
+        Body::Car => (dof::CAR_PHI, Some(dof::CAR_THETA)),
+        Body::Bogie(j) => (dof::bogie(j) + 2, Some(dof::bogie(j) + 3)),
+        Body::Wheelset(k) => (dof::wheelset(k) + 2, None),
+    }
+}
+
+/// Adds to `kg` the gravitational stiffness of a vertical element at point `p` between the
+/// lower body `a` and the upper body `b` carrying the static tension `preload` (N, negative in
+/// compression): `K_g = preload * d2(delta)/dq2`, the Hessian of the second-order part of the
+/// element's vertical elongation,
+///
+/// ```text
+/// delta_2 = -(phi_b² + theta_b²) rz_b / 2 + (phi_a² + theta_a²) rz_a / 2
+///           - (phi_a + phi_b) dY / 2 + (theta_a + theta_b) dX / 2
+/// ```
+///
+/// with `rz` the height of `p` above each body's CG and `dY`, `dX` the first-order lateral and
+/// longitudinal shear of the element (`u_b - u_a` at `p`). The first line is the rotation of
+/// each body's lever arm (a body rolling over its supports moves its weight sideways over
+/// them: the `-m g h` of the classical roll stability). The second is the load path through a
+/// sheared spring: the limit of a spring of finite height whose preload is carried along the
+/// line between its seats, its pendulum stiffness being part of the measured lateral stiffness.
+/// Together the terms are invariant under a rigid rotation of the whole vehicle, so the
+/// suspension transmits moments in balance (docs/METHOD.md, "Gravitational stiffness").
+fn geometric_stiffness(
+    kg: &mut [[f64; N_VEHICLE]; N_VEHICLE],
+    preload: f64,
+    p: [f64; 3],
+    a: (Body, [f64; 3]),
+    b: (Body, [f64; 3]),
+) {
+    let (phi_a, theta_a) = rotations(a.0);
+    let (phi_b, theta_b) = rotations(b.0);
+    let (rz_a, rz_b) = (p[2] - a.1[2], p[2] - b.1[2]);
+    kg[phi_b][phi_b] -= preload * rz_b;
+    kg[phi_a][phi_a] += preload * rz_a;
+    if let Some(t) = theta_b {
+        kg[t][t] -= preload * rz_b;
+    }
+    if let Some(t) = theta_a {
+        kg[t][t] += preload * rz_a;
+    }
+    let none = Law::KelvinVoigt {
+        k: 0.0,
+        preload: 0.0,
+        damper: DamperLaw::linear(0.0),
+    };
+    let shear_y = point_element(none, Kind::Secondary, p, a, b, Axis::Y);
+    let shear_x = point_element(none, Kind::Secondary, p, a, b, Axis::X);
+    // d2/dq2 of c r (G . q), r a rotation coordinate: c G_j in row r and column j each
+    let mut cross = |r: usize, c: f64, row: &Element| {
+        for (j, g) in row.row() {
+            kg[r][j] += preload * c * g;
+            kg[j][r] += preload * c * g;
+        }
+    };
+    cross(phi_a, -0.5, &shear_y);
+    cross(phi_b, -0.5, &shear_y);
+    for t in [theta_a, theta_b].into_iter().flatten() {
+        cross(t, 0.5, &shear_x);
+    }
+}
+
+/// The non-zero entries of a symmetric matrix, row by row.
+fn sparse_symmetric(k: &[[f64; N_VEHICLE]; N_VEHICLE]) -> Vec<(u16, u16, f64)> {
+    let mut out = Vec::new();
+    for (i, row) in k.iter().enumerate() {
+        for (j, &kij) in row.iter().enumerate() {
+            if kij != 0.0 {
+                out.push((i as u16, j as u16, kij));
+            }
+        }
+    }
+    out
+}
+
 /// The assembled model: masses, gravity loads, elements, rail oscillators and wheel geometry.
 #[derive(Debug, Clone)]
 pub struct Model {
@@ -173,6 +263,10 @@ pub struct Model {
     pub stoppers: [Option<usize>; 2],
     /// Static weight carried by the eight wheels (N).
     pub weight: f64,
+    /// Gravitational (geometric) stiffness of the preloaded vertical elements, the non-zero
+    /// entries `(i, j, k_ij)` of the symmetric matrix `K_g` ([`geometric_stiffness`]): the
+    /// time loop adds `-K_g x` to the generalised forces.
+    pub geometric: Vec<(u16, u16, f64)>,
 }
 
 impl Model {
@@ -221,6 +315,8 @@ impl Model {
             damper: DamperLaw::from_curve(c),
         };
         let mut elements = Vec::new();
+        let mut n_internal = 0;
+        let mut kg = [[0.0; N_VEHICLE]; N_VEHICLE];
         let p_primary = -(v.car.mass / 8.0 + v.frame.mass / 4.0) * GRAVITY;
         let p_secondary = -(v.car.mass / 4.0) * GRAVITY;
         for k in 0..4 {
@@ -256,9 +352,13 @@ impl Model {
                     b,
                     Axis::Z,
                 ));
+                geometric_stiffness(&mut kg, p_primary, p, a, b);
+                if let Some(d) = &pr.cz_series {
+                    let law = maxwell(d, &mut n_internal);
+                    elements.push(point_element(law, Kind::Primary, p, a, b, Axis::Z));
+                }
             }
         }
-        let mut n_internal = 0;
         let mut stoppers = [None; 2];
         for j in 0..2 {
             let frame_cg = [bogie_x[j], 0.0, ht];
@@ -292,14 +392,14 @@ impl Model {
                     b,
                     Axis::Z,
                 ));
+                geometric_stiffness(&mut kg, p_secondary, p, a, b);
+                if let Some(d) = &se.cy_series {
+                    let law = maxwell(d, &mut n_internal);
+                    elements.push(point_element(law, Kind::Secondary, p, a, b, Axis::Y));
+                }
                 if let Some(y) = &v.yaw_damper {
                     let p = [bogie_x[j], s * g.yaw_damper_half_span, g.yaw_damper_height];
-                    let law = Law::Maxwell {
-                        k_series: y.k_series,
-                        damper: DamperLaw::from_curve(&y.damper),
-                        state: n_internal,
-                    };
-                    n_internal += 1;
+                    let law = maxwell(y, &mut n_internal);
                     elements.push(point_element(law, Kind::YawDamper, p, a, b, Axis::X));
                 }
             }
@@ -307,7 +407,10 @@ impl Model {
                 let p = [bogie_x[j], 0.0, g.stopper_height];
                 let law = Law::Gap {
                     gap: v.stopper.gap,
-                    k: v.stopper.k,
+                    spring: DamperLaw::from_curve(&super::params::DamperCurve {
+                        knees: v.stopper.curve.clone(),
+                        slope: v.stopper.k,
+                    }),
                 };
                 stoppers[j] = Some(elements.len());
                 elements.push(point_element(law, Kind::Stopper(j), p, a, b, Axis::Y));
@@ -339,6 +442,7 @@ impl Model {
             bogie_x,
             stoppers,
             weight: v.total_mass() * GRAVITY,
+            geometric: sparse_symmetric(&kg),
         }
     }
 
@@ -367,6 +471,10 @@ impl Model {
             let (d, dv) = el.elongation_padded(&xv);
             let f = el.tension(d, dv, s, sdot);
             el.apply_padded(f, &mut qq);
+        }
+        for &(i, j, k) in &self.geometric {
+            let (i, j) = (usize::from(i) & (PAD - 1), usize::from(j) & (PAD - 1));
+            qq[i] -= k * xv[j][0];
         }
         q[..nq].copy_from_slice(&qq[..nq]);
     }
@@ -428,6 +536,9 @@ impl Model {
                 }
             }
         }
+        for &(i, j, kij) in &self.geometric {
+            k[(usize::from(i), usize::from(j))] += kij;
+        }
         (k, c)
     }
 
@@ -446,6 +557,11 @@ impl Model {
             .iter()
             .map(|el| el.energy(el.elongation(x, &zero).0, s))
             .sum();
+        let geometric: f64 = self
+            .geometric
+            .iter()
+            .map(|&(i, j, k)| 0.5 * k * x[usize::from(i)] * x[usize::from(j)])
+            .sum();
         let rails: f64 = if self.track.rigid {
             0.0
         } else {
@@ -456,7 +572,7 @@ impl Model {
                 })
                 .sum()
         };
-        grav + susp + rails
+        grav + susp + geometric + rails
     }
 }
 

@@ -58,6 +58,21 @@ pub fn vehicle_matrices(model: &Model) -> LinearSystem {
     }
 }
 
+/// M, C, K of the car body and the two bogie frames on the suspension with the wheelsets held
+/// (15 coordinates): the car-body modes as the wheelsets see them when creep holds them
+/// laterally, which it does at the car body's frequencies (a linearisation without creep
+/// leaves the wheelsets free to swing on their contact).
+pub fn suspended_matrices(model: &Model) -> LinearSystem {
+    let full = vehicle_matrices(model);
+    let n = dof::wheelset(0);
+    LinearSystem {
+        m: full.m.view((0, 0), (n, n)).into_owned(),
+        c: full.c.view((0, 0), (n, n)).into_owned(),
+        k: full.k.view((0, 0), (n, n)).into_owned(),
+        names: full.names[..n].to_vec(),
+    }
+}
+
 /// M, C, K of the vehicle on its track, linearised about the static equilibrium (47
 /// coordinates; the rigid-track variant keeps 31).
 pub fn track_matrices<C: WheelRail>(p: &Prepared<'_, C>) -> LinearSystem {
@@ -139,6 +154,40 @@ pub fn modes(sys: &LinearSystem) -> Vec<Mode> {
         .collect();
     out.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
     out
+}
+
+/// A car-body sway mode: lateral translation and roll of the car body together.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwayMode {
+    /// Natural frequency (Hz).
+    pub frequency: f64,
+    /// Height above the rail top of the car body's line that does not move laterally (m):
+    /// `h_c + y / phi` for a shape with car lateral `y` and roll `phi`.
+    pub roll_centre: f64,
+    /// Share of the modal kinetic energy in car lateral and car roll.
+    pub share: f64,
+}
+
+/// The modes whose kinetic energy is mostly (over half) car-body lateral and roll and in which
+/// the car body moves on its suspension (its wheelsets move laterally less than half as much
+/// as the car body at its CG or at rail level; this leaves out the whole car swaying on the
+/// wheel-rail contact), ascending; `car_height` is the car CG height above the rail top (m).
+pub fn sway_modes(modes: &[Mode], car_height: f64) -> Vec<SwayMode> {
+    modes
+        .iter()
+        .filter_map(|m| {
+            let share = m.energy[dof::CAR_Y] + m.energy[dof::CAR_PHI];
+            let (y, phi) = (m.shape[dof::CAR_Y], m.shape[dof::CAR_PHI]);
+            let body = y.abs().max((y + car_height * phi).abs());
+            let on_suspension = m.shape.len() <= dof::wheelset(3)
+                || (0..4).all(|k| m.shape[dof::wheelset(k)].abs() < 0.5 * body);
+            (share > 0.5 && on_suspension && phi != 0.0 && m.frequency > 0.0).then(|| SwayMode {
+                frequency: m.frequency,
+                roll_centre: car_height + y / phi,
+                share,
+            })
+        })
+        .collect()
 }
 
 /// Writes modes as CSV: `mode,frequency_hz,dominant,<shape per coordinate>`.

@@ -1,4 +1,5 @@
-//! Named vehicle parameter sets (data, not code): `crh380a` (default) and `zhai-passenger`,
+//! Named vehicle parameter sets (data, not code): `crh380a` (default), `crh380a-v6` and
+//! `zhai-passenger`,
 //! embedded from `generator/data/vehicles/*.json`, or read from a user's JSON file.
 //!
 //! Units: kg, kg m², m (heights above the rail top, spans from the body centre line), N/m,
@@ -98,6 +99,10 @@ pub struct Primary {
     /// Vertical damper.
     #[serde(default)]
     pub cz: DamperCurve,
+    /// Vertical damper with a series stiffness (a damper and its rubber end bushes), in
+    /// parallel with `cz`, if fitted.
+    #[serde(default)]
+    pub cz_series: Option<SeriesDamper>,
 }
 
 /// Secondary suspension per side per bogie.
@@ -115,24 +120,36 @@ pub struct Secondary {
     /// Vertical damper.
     #[serde(default)]
     pub cz: DamperCurve,
+    /// Lateral damper with a series stiffness, in parallel with `cy`, if fitted.
+    #[serde(default)]
+    pub cy_series: Option<SeriesDamper>,
 }
 
-/// Yaw damper per side per bogie: a damper in series with a spring (Maxwell element).
+/// A damper in series with a spring (Maxwell element): a yaw damper, or any damper whose end
+/// bushes the source gives.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct YawDamper {
+pub struct SeriesDamper {
     /// Damper force-velocity law.
     pub damper: DamperCurve,
     /// Series stiffness (N/m).
     pub k_series: f64,
 }
 
-/// Lateral stopper between bogie frame and car body: free gap, then a linear spring.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+/// The yaw damper is a [`SeriesDamper`].
+pub type YawDamper = SeriesDamper;
+
+/// Lateral stopper between bogie frame and car body: free gap, then a spring, linear or
+/// progressive.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Stopper {
     /// Free gap (m).
     pub gap: f64,
-    /// Stiffness beyond the gap (N/m).
+    /// Stiffness beyond the gap (N/m), or beyond the last point of `curve`.
     pub k: f64,
+    /// Progressive law: points `[deflection beyond the gap (m), force (N)]`, increasing; empty
+    /// for a linear stopper.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub curve: Vec<[f64; 2]>,
 }
 
 /// A complete vehicle parameter set.
@@ -166,16 +183,18 @@ pub struct Vehicle {
 }
 
 /// Names of the embedded parameter sets.
-pub const SET_NAMES: [&str; 2] = ["crh380a", "zhai-passenger"];
+pub const SET_NAMES: [&str; 3] = ["crh380a", "crh380a-v6", "zhai-passenger"];
 
 const CRH380A: &str = include_str!("../../data/vehicles/crh380a.json");
+const CRH380A_V6: &str = include_str!("../../data/vehicles/crh380a-v6.json");
 const ZHAI: &str = include_str!("../../data/vehicles/zhai-passenger.json");
 
 impl Vehicle {
-    /// An embedded set by name (`crh380a`, `zhai-passenger`).
+    /// An embedded set by name (`crh380a`, `crh380a-v6`, `zhai-passenger`).
     pub fn from_set(name: &str) -> Result<Self, VehicleError> {
         let text = match name {
             "crh380a" => CRH380A,
+            "crh380a-v6" => CRH380A_V6,
             "zhai-passenger" => ZHAI,
             _ => {
                 return Err(VehicleError::UnknownSet {
@@ -230,17 +249,38 @@ impl Vehicle {
         if !(self.stopper.gap >= 0.0 && self.stopper.k >= 0.0) {
             return bad("stopper", "gap and stiffness must be non-negative");
         }
+        if !(self.anti_roll >= 0.0 && self.anti_roll.is_finite()) {
+            return bad("anti_roll", "must be finite and non-negative");
+        }
+        let stop_curve = DamperCurve {
+            knees: self.stopper.curve.clone(),
+            slope: self.stopper.k,
+        };
+        let series = [
+            ("yaw_damper", &self.yaw_damper),
+            ("primary.cz_series", &self.primary.cz_series),
+            ("secondary.cy_series", &self.secondary.cy_series),
+        ];
+        for (field, d) in series {
+            if let Some(d) = d {
+                if !(d.k_series > 0.0 && d.k_series.is_finite() && d.damper.slope > 0.0) {
+                    return bad(field, "series stiffness and final slope must be positive");
+                }
+            }
+        }
         let curves = [
             &self.primary.cx,
             &self.primary.cy,
             &self.primary.cz,
             &self.secondary.cy,
             &self.secondary.cz,
+            &stop_curve,
         ];
-        for c in curves
-            .into_iter()
-            .chain(self.yaw_damper.as_ref().map(|y| &y.damper))
-        {
+        for c in curves.into_iter().chain(
+            series
+                .iter()
+                .filter_map(|(_, d)| d.as_ref().map(|d| &d.damper)),
+        ) {
             if c.knees.len() > super::elements::MAX_KNEES {
                 return bad("damper", "too many knees");
             }
@@ -251,16 +291,8 @@ impl Vehicle {
                 }
                 last = *k;
             }
-            if c.slope < 0.0 {
-                return bad("damper", "slope must be non-negative");
-            }
-        }
-        if let Some(y) = &self.yaw_damper {
-            if !(y.k_series > 0.0 && y.damper.slope > 0.0) {
-                return bad(
-                    "yaw_damper",
-                    "series stiffness and final slope must be positive",
-                );
+            if !(c.slope >= 0.0 && c.slope.is_finite()) {
+                return bad("damper", "slope must be finite and non-negative");
             }
         }
         Ok(())
@@ -274,7 +306,16 @@ impl Vehicle {
         self.primary.cz = z.clone();
         self.secondary.cy = z.clone();
         self.secondary.cz = z;
+        self.primary.cz_series = None;
+        self.secondary.cy_series = None;
         self.yaw_damper = None;
+        self
+    }
+
+    /// The same vehicle linearised about closed lateral stoppers: no free gap, so the stopper's
+    /// stiffness (its initial slope, for a progressive stop) acts both ways.
+    pub fn with_stopper_closed(mut self) -> Self {
+        self.stopper.gap = 0.0;
         self
     }
 
