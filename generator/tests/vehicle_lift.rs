@@ -26,8 +26,10 @@ fn max_wheel_lift_grows_with_amplitude_and_reaches_28_mm() {
     let c = contact();
     let p = Prepared::new(&v, &TrackParams::default(), &c, 300.0 / 3.6).unwrap();
     // Deck acceleration amplitudes (m/s²) per frequency; the last one of each list derails.
+    // At 0.7 Hz, near the car body's rocking mode, the car rocks off at 4 m/s² (with the
+    // gravitational stiffness and the anti-roll bar; 8 m/s² without either).
     let cases: [(f64, &[f64]); 3] = [
-        (0.7, &[1.0, 2.0, 4.0, 6.0, 8.0]),
+        (0.7, &[1.0, 2.0, 4.0]),
         (2.0, &[2.0, 4.0, 8.0, 12.0]),
         (4.0, &[8.0, 20.0, 50.0, 80.0]),
     ];

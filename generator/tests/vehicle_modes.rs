@@ -41,9 +41,13 @@ fn rigid_vectors(v: &Vehicle, m: &Model) -> Vec<DVector<f64>> {
 
 #[test]
 fn vehicle_matrices_are_symmetric_definite_with_four_rigid_modes() {
-    for set in ["crh380a", "zhai-passenger"] {
+    for set in ["crh380a", "crh380a-v6", "zhai-passenger"] {
         let v = Vehicle::from_set(set).unwrap();
-        let m = Model::new(&v, &TrackParams::default(), 0.43, 0.7465);
+        let full = Model::new(&v, &TrackParams::default(), 0.43, 0.7465);
+        // The elastic suspension alone (gravitational stiffness removed): semi-definite, with
+        // the four rigid motions free.
+        let mut m = full.clone();
+        m.geometric.clear();
         let s = vehicle_matrices(&m);
         assert!(max_abs(&(&s.k - s.k.transpose())) <= 1e-9 * max_abs(&s.k));
         assert!(max_abs(&(&s.c - s.c.transpose())) <= 1e-9 * max_abs(&s.c));
@@ -75,6 +79,27 @@ fn vehicle_matrices_are_symmetric_definite_with_four_rigid_modes() {
             modes[3].frequency < 1e-3 && modes[4].frequency > 0.01,
             "{set}"
         );
+        // With the gravitational stiffness, a rigid roll of the car about the rail top (the
+        // wheelsets unsupported: no contact in this matrix) is unstable by exactly the moment
+        // of the loads the springs carry: the car body's weight at its CG, the frames' at
+        // theirs, and the wheelsets bearing everything above them at their centres:
+        // r^T K r = -g (m_c h_c + 2 m_t h_t - (m_c + 2 m_t) r0) per unit roll.
+        let sf = vehicle_matrices(&full);
+        let r = &rigid_vectors(&v, &full)[2];
+        let energy = (r.transpose() * &sf.k * r)[(0, 0)];
+        let g = generator::vehicle::model::GRAVITY;
+        let expected = -g
+            * (v.car.mass * v.car.height + 2.0 * v.frame.mass * v.frame.height
+                - (v.car.mass + 2.0 * v.frame.mass) * full.r0);
+        assert!(
+            ((energy - expected) / expected).abs() < 1e-9,
+            "{set}: rigid roll {energy} vs {expected}"
+        );
+        // translations and yaw stay free
+        for n in [0, 1, 3] {
+            let f = &sf.k * &rigid_vectors(&v, &full)[n];
+            assert!(f.amax() < 1e-9 * kmax, "{set}: rigid vector {n} with K_g");
+        }
     }
 }
 

@@ -584,9 +584,10 @@ mod tests {
     fn element_counts_and_names() {
         let v = Vehicle::default_set();
         let m = Model::new(&v, &TrackParams::default(), 0.43, 0.7465);
-        // 8 boxes x 3 + 2 bogies x (2 sides x (3 + yaw) + stopper).
-        assert_eq!(m.elements.len(), 24 + 2 * (2 * 4 + 1));
-        assert_eq!(m.n_internal, 4);
+        // 8 boxes x (3 + series vertical damper) + 2 bogies x (2 sides x (3 + yaw) + stopper
+        // + anti-roll bar).
+        assert_eq!(m.elements.len(), 8 * 4 + 2 * (2 * 4 + 1 + 1));
+        assert_eq!(m.n_internal, 8 + 4);
         assert_eq!(dof::name(dof::wheelset(3) + 3), "wheelset3_yaw");
         assert_eq!(dof::name(dof::rail(3) + 1), "rail1R_z");
         assert_eq!(wheel_of(wheel_index(2, Side::Right)), (2, Side::Right));
