@@ -27,7 +27,7 @@ fn table() -> Table {
             f_hz: f,
             ln_alpha: 0.3f32.ln(),
             beta: 0.4,
-            n_records: 1,
+            n_records: 2, // the fewest the table bounds accept (values invented)
             n_censored: 0,
             mean_si_l_m: 0.3,
         });
@@ -40,6 +40,7 @@ fn config<const B: usize>(mode: Mode, trigger: f64) -> Config<B> {
         rate_hz: 100.0,
         lsb_mps2: 1e-3,
         full_scale_counts: 20_000,
+        saturation_counts: 20_000,
         mode,
         bridges: [BridgeSpec {
             freq_hz: 2.0,
@@ -55,6 +56,7 @@ fn config<const B: usize>(mode: Mode, trigger: f64) -> Config<B> {
             stuck_s: 2.0,
             offset_limit_mps2: 5.0,
             offset_tau_s: 30.0,
+            fault_hold_s: 10.0,
         },
     }
 }

@@ -8,15 +8,47 @@
 //!
 //! # Faults (never a silent "safe")
 //!
+//! Each check has a *condition* evaluated per sample; the fault flag is raised at the first
+//! sample of the condition and then *latched*: every flag stays set until all of
+//!
+//! * no fault condition has been seen for `fault_hold` consecutive samples,
+//! * no event is running, and the hold counts only samples after the end of any event during
+//!   which a flag was set (the end of an event restarts it),
+//! * the end message of that event has left the evaluator's queue (taken or counted as
+//!   dropped), so the receiver has been sent the status and end messages carrying the flag,
+//!
+//! and then all flags are released together (the evaluator queues a
+//! [`crate::Message::FaultCleared`]). The checks:
+//!
 //! * [`Faults::STUCK`]: the raw value has not changed for `stuck` samples (a live sensor always
-//!   shows noise); clears at the next change. `stuck_s = 0` disables the check.
-//! * [`Faults::CLIPPING`]: `|raw| >= full scale`; the SI is then a lower bound.
+//!   shows noise). `stuck_s` must be > 0.
+//! * [`Faults::FROZEN`]: the raw values repeat exactly with a period of 2..=8 samples for
+//!   `stuck` samples (a frozen ADC toggling between two codes, a DMA buffer replayed in a
+//!   loop). Noise never repeats exactly for seconds; a variance or code-coverage test would
+//!   need the sensor's noise floor and would flag a healthy sensor whose noise is below a few
+//!   LSB, so the test is exact repetition. Loops longer than 8 samples, or a fault that
+//!   outputs noise-like values, are not detected.
+//! * [`Faults::CLIPPING`]: `|raw| >= saturation` (the sensor's saturation level, which may be
+//!   below the ADC's full scale); the SI is then a lower bound, and during an event the
+//!   evaluator raises the level (see [`crate::evaluator`]).
 //! * [`Faults::GAP`]: the caller reported missing samples.
 //! * [`Faults::OFFSET`]: `|offset| > offset limit`, with `offset` the running mean
 //!   `m += (raw·2^8 - m) >> k` (Q8 counts in `i64`, time constant `2^k` samples ≈ `offset_tau_s`).
-//!
-//! Clipping and gap stay set until `quiet` samples have passed without a new one and no event
-//! is running. Stuck and offset follow their condition.
+//!   The mean of this check starts fast: at the n-th sample since start the shift is
+//!   `min(k, max(k1, floor(log2 n)))`, `2^k1` ≈ one second of samples (a near cumulative
+//!   mean after the first second), so an offset present at start is flagged within about a
+//!   second (0.3 m/s² against 0.2 m/s²: 1.1 s instead of 45 s); a unit started during strong
+//!   shaking may read a false offset until the mean settles (a fault, the safe side). The event trigger's
+//!   baseline is the same mean started from 0, so an offset at start opens an event rather
+//!   than hiding the first strong samples. A step of `Δ` that appears later is flagged after
+//!   `τ ln(Δ / (Δ - limit))` (33 s for 0.3 m/s² against a 0.2 m/s² limit with τ = 30 s; the
+//!   power-of-two rounding of τ makes it up to 1.41 τ): a shorter τ would let the long-period
+//!   part of strong motion pull the mean and raise false offsets.
+//! * [`Faults::RATE`]: the caller's clock says the samples arrive at a rate other than the
+//!   configured one ([`crate::Evaluator::report_clock`]). Without a clock the stream of counts
+//!   carries no time, and a rate mismatch cannot be detected: a 100 Hz stream into an
+//!   evaluator configured for 200 Hz reads every period twice as long and the SI about 60 %
+//!   low.
 //!
 //! The offset is monitored, not subtracted from the signal the oscillators see: a constant
 //! acceleration `a0` adds about `a0 ∫ T/(2π) dT ≈ 0.5 s² · a0` to SI (5 mm for 0.01 m/s²),
@@ -38,6 +70,20 @@ pub enum AlarmLevel {
     Stop,
 }
 
+/// What a receiver may conclude from the unit: only [`UnitState::Normal`] is safe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UnitState {
+    /// No level latched, no fault: safe.
+    Normal,
+    /// The caution level is latched (no fault).
+    Caution,
+    /// The stop level is latched (no fault).
+    Stop,
+    /// A fault is set: the evaluation is unknown, at least as severe as the level reported
+    /// with it, possibly worse. Never safe.
+    Fault,
+}
+
 /// Sensor fault flags (bit set, u8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Faults(pub u8);
@@ -53,6 +99,10 @@ impl Faults {
     pub const GAP: Self = Self(4);
     /// Large offset of the running mean.
     pub const OFFSET: Self = Self(8);
+    /// Signal repeating exactly with a short period (frozen or looping ADC).
+    pub const FROZEN: Self = Self(16);
+    /// Sample rate measured by the caller's clock differs from the configured one.
+    pub const RATE: Self = Self(32);
 
     /// Whether no flag is set.
     pub const fn is_empty(self) -> bool {
@@ -114,12 +164,16 @@ pub struct DetectorConfig {
     pub trigger_mps2: f64,
     /// Quiet time that ends an event, s (e.g. 10).
     pub quiet_s: f64,
-    /// Unchanged-value time that flags a stuck sensor, s (0 disables; e.g. 2).
+    /// Unchanged-value (and exact-repetition) time that flags a stuck or frozen sensor, s
+    /// (> 0, at least 16 samples; e.g. 2).
     pub stuck_s: f64,
     /// Largest tolerated running-mean offset, m/s² (e.g. 0.2).
     pub offset_limit_mps2: f64,
     /// Time constant of the running mean, s (e.g. 30; rounded to a power of two of samples).
     pub offset_tau_s: f64,
+    /// Time without any fault condition (and after the end of a faulted event) before latched
+    /// faults are released, s (> 0; e.g. 10).
+    pub fault_hold_s: f64,
 }
 
 /// What one sample did to the event state.
@@ -140,9 +194,17 @@ pub struct DetectorStep {
     pub transition: Transition,
     /// Fault flags newly raised at this sample.
     pub raised: Faults,
+    /// Fault flags released at this sample (all that were set).
+    pub cleared: Faults,
+    /// Whether this sample is at or beyond the saturation level.
+    pub clipped: bool,
 }
 
 const OFFSET_FRAC: u32 = 8;
+/// Longest repetition period the frozen-ADC check looks for, samples.
+pub const LOOP_PERIODS: usize = 8;
+/// Shortest stuck/frozen window, samples (twice the longest loop period).
+pub const MIN_STUCK_SAMPLES: u32 = 2 * LOOP_PERIODS as u32;
 
 fn samples(seconds: f64, rate_hz: f64) -> Result<u32, Error> {
     let n = libm::round(seconds * rate_hz);
@@ -153,43 +215,63 @@ fn samples(seconds: f64, rate_hz: f64) -> Result<u32, Error> {
     }
 }
 
+/// round(log2 n) for n >= 1: the smallest k with 2^k >= n/√2, at most 24 (no libm log2 in
+/// the image).
+fn log2_round(n: f64) -> u32 {
+    let mut k = 0u32;
+    while k < 24 && f64::from(1u32 << k) < n * core::f64::consts::FRAC_1_SQRT_2 {
+        k = k.saturating_add(1);
+    }
+    k
+}
+
 /// Event and fault detector on the raw sensor counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Detector {
-    full_scale: i32,
+    saturation: u32,
     trigger: i64,
     quiet: u32,
     stuck: u32,
+    hold: u32,
     offset_limit_q8: i64,
     offset_shift: u32,
+    fast_min_shift: u32,
     in_event: bool,
     quiet_run: u32,
-    hold: u32,
-    last_raw: i32,
-    same_run: u32,
+    hist: [i32; LOOP_PERIODS],
+    pos: usize,
+    runs: [u32; LOOP_PERIODS],
+    seen: u32,
     mean_q8: i64,
+    fast_q8: i64,
+    rate_bad: bool,
+    clean_run: u32,
     faults: Faults,
 }
 
 impl Detector {
-    /// Converts the settings to counts and samples (`lsb_mps2` m/s² per count, full scale in
-    /// counts, rate in Hz).
+    /// Converts the settings to counts and samples (`lsb_mps2` m/s² per count, `saturation`
+    /// the clipping level in counts, rate in Hz).
     pub fn new(
         cfg: &DetectorConfig,
         lsb_mps2: f64,
-        full_scale: i32,
+        saturation: i32,
         rate_hz: f64,
     ) -> Result<Self, Error> {
         let bad = Error::DetectorSettingOutOfRange;
+        if saturation < 1 {
+            return Err(Error::InputScaleOutOfRange);
+        }
         let trig = libm::ceil(cfg.trigger_mps2 / lsb_mps2);
-        if !(trig.is_finite() && trig >= 1.0 && trig <= f64::from(full_scale)) {
+        if !(trig.is_finite() && trig >= 1.0 && trig <= f64::from(saturation)) {
             return Err(bad);
         }
         let quiet = samples(cfg.quiet_s, rate_hz)?;
-        if quiet == 0 {
+        let stuck = samples(cfg.stuck_s, rate_hz)?;
+        let hold = samples(cfg.fault_hold_s, rate_hz)?;
+        if quiet == 0 || stuck < MIN_STUCK_SAMPLES || hold == 0 {
             return Err(bad);
         }
-        let stuck = samples(cfg.stuck_s, rate_hz)?;
         let lim = libm::round(cfg.offset_limit_mps2 / lsb_mps2 * f64::from(1u32 << OFFSET_FRAC));
         if !(lim.is_finite() && lim > 0.0 && lim < 1e15) {
             return Err(bad);
@@ -198,24 +280,28 @@ impl Detector {
         if !(tau.is_finite() && tau >= 1.0) {
             return Err(bad);
         }
-        // k = round(log2 τ): the smallest k with 2^k >= τ/√2 (no libm log2 in the image)
-        let mut shift = 0u32;
-        while shift < 24 && f64::from(1u32 << shift) < tau * core::f64::consts::FRAC_1_SQRT_2 {
-            shift = shift.saturating_add(1);
-        }
+        let shift = log2_round(tau);
+        // the fast start never averages over less than about 1 s
+        let fast_min_shift = log2_round(rate_hz).min(shift);
         Ok(Self {
-            full_scale,
+            saturation: saturation.unsigned_abs(),
             trigger: trig as i64,
             quiet,
             stuck,
+            hold,
             offset_limit_q8: lim as i64,
             offset_shift: shift,
+            fast_min_shift,
             in_event: false,
             quiet_run: 0,
-            hold: 0,
-            last_raw: 0,
-            same_run: 0,
+            hist: [0; LOOP_PERIODS],
+            pos: 0,
+            runs: [0; LOOP_PERIODS],
+            seen: 0,
             mean_q8: 0,
+            fast_q8: 0,
+            rate_bad: false,
+            clean_run: 0,
             faults: Faults::NONE,
         })
     }
@@ -225,52 +311,78 @@ impl Detector {
         self.in_event
     }
 
-    /// Current fault flags.
+    /// Current (latched) fault flags.
     pub fn faults(&self) -> Faults {
         self.faults
     }
 
-    /// Running mean (offset estimate), counts.
+    /// Running mean (offset estimate of the offset check), counts.
     pub fn offset_counts(&self) -> f64 {
-        self.mean_q8 as f64 / f64::from(1u32 << OFFSET_FRAC)
+        self.fast_q8 as f64 / f64::from(1u32 << OFFSET_FRAC)
     }
 
     fn raise(&mut self, f: Faults) -> Faults {
         let new = Faults(f.0 & !self.faults.0);
         self.faults = self.faults.with(f);
+        if !f.is_empty() {
+            self.clean_run = 0;
+        }
         new
     }
 
-    /// Updates with one raw sample (counts, already clamped to ±full scale by the caller or
-    /// not: the clip test uses `|raw| >= full scale`).
+    /// Updates with one raw sample (counts, clamped to ±full scale by the caller or not: the
+    /// clip test is `|raw| >= saturation`). `may_release`: the caller has no end-of-event
+    /// message carrying the current faults waiting to be sent, so latched faults may be
+    /// released once the hold time has passed.
     #[inline]
-    pub fn push(&mut self, raw: i32) -> DetectorStep {
-        let mut raised = Faults::NONE;
-        // stuck
-        if raw == self.last_raw {
-            self.same_run = self.same_run.saturating_add(1);
-            if self.stuck != 0 && self.same_run >= self.stuck {
-                raised = raised.with(self.raise(Faults::STUCK));
+    pub fn push(&mut self, raw: i32, may_release: bool) -> DetectorStep {
+        let mut cond = Faults::NONE;
+        // repetition with period p = 1..=8: x[i] == x[i - p]
+        let pos = self.pos;
+        let mut stuck = false;
+        let mut frozen = false;
+        for (k, run) in self.runs.iter_mut().enumerate() {
+            let back = pos.wrapping_sub(k).wrapping_sub(1) & (LOOP_PERIODS - 1);
+            let same = self.hist.get(back).is_some_and(|&h| h == raw);
+            *run = if same { run.saturating_add(1) } else { 0 };
+            if *run >= self.stuck {
+                if k == 0 {
+                    stuck = true;
+                } else {
+                    frozen = true;
+                }
             }
-        } else {
-            self.same_run = 0;
-            self.faults = self.faults.without(Faults::STUCK);
         }
-        self.last_raw = raw;
+        if let Some(slot) = self.hist.get_mut(pos) {
+            *slot = raw;
+        }
+        self.pos = pos.wrapping_add(1) & (LOOP_PERIODS - 1);
+        if stuck {
+            cond = cond.with(Faults::STUCK);
+        } else if frozen {
+            cond = cond.with(Faults::FROZEN);
+        }
         // clipping
-        if raw.unsigned_abs() >= self.full_scale.unsigned_abs() {
-            raised = raised.with(self.raise(Faults::CLIPPING));
-            self.hold = self.quiet;
+        let clipped = raw.unsigned_abs() >= self.saturation;
+        if clipped {
+            cond = cond.with(Faults::CLIPPING);
         }
-        // offset: m += (raw·2^8 - m) >> k
+        // offset: m += (raw·2^8 - m) >> k (the event baseline, from 0) and the same mean
+        // started fast, shift min(k, floor(log2 n)) at the n-th sample (the offset check)
         let x = i64::from(raw) << OFFSET_FRAC;
         self.mean_q8 = self
             .mean_q8
             .wrapping_add(x.wrapping_sub(self.mean_q8) >> self.offset_shift);
-        if self.mean_q8.unsigned_abs() > self.offset_limit_q8.unsigned_abs() {
-            raised = raised.with(self.raise(Faults::OFFSET));
-        } else {
-            self.faults = self.faults.without(Faults::OFFSET);
+        self.seen = self.seen.saturating_add(1);
+        let s = (31u32.wrapping_sub(self.seen.leading_zeros()))
+            .max(self.fast_min_shift)
+            .min(self.offset_shift);
+        self.fast_q8 = self.fast_q8.wrapping_add(x.wrapping_sub(self.fast_q8) >> s);
+        if self.fast_q8.unsigned_abs() > self.offset_limit_q8.unsigned_abs() {
+            cond = cond.with(Faults::OFFSET);
+        }
+        if self.rate_bad {
+            cond = cond.with(Faults::RATE);
         }
         // event
         let dev = i64::from(raw).wrapping_sub(self.mean_q8 >> OFFSET_FRAC);
@@ -292,22 +404,45 @@ impl Detector {
             self.quiet_run = 0;
             transition = Transition::Started;
         }
-        // clipping / gap hold
-        if self.hold > 0 {
-            self.hold = self.hold.saturating_sub(1);
-        } else if !self.in_event {
-            self.faults = self.faults.without(Faults::CLIPPING.with(Faults::GAP));
+        // latch, hold, release
+        let raised = self.raise(cond);
+        if cond.is_empty() {
+            self.clean_run = self.clean_run.saturating_add(1);
         }
-        DetectorStep { transition, raised }
+        if transition == Transition::Ended {
+            // the hold counts from the end of the event, whose messages carry the faults
+            self.clean_run = 0;
+        }
+        let mut cleared = Faults::NONE;
+        if may_release && !self.in_event && !self.faults.is_empty() && self.clean_run >= self.hold {
+            cleared = self.faults;
+            self.faults = Faults::NONE;
+        }
+        DetectorStep {
+            transition,
+            raised,
+            cleared,
+            clipped,
+        }
     }
 
-    /// The caller lost `missing` samples: raises [`Faults::GAP`] (held like clipping).
+    /// The caller lost `missing` samples: raises [`Faults::GAP`] (latched like every fault).
     pub fn gap(&mut self, missing: u32) -> Faults {
         if missing == 0 {
             return Faults::NONE;
         }
-        self.hold = self.quiet;
         self.raise(Faults::GAP)
+    }
+
+    /// The caller's clock found the sample rate wrong (`true`) or right (`false`): sets or
+    /// ends the [`Faults::RATE`] condition; returns the flags newly raised.
+    pub fn rate_check(&mut self, wrong: bool) -> Faults {
+        self.rate_bad = wrong;
+        if wrong {
+            self.raise(Faults::RATE)
+        } else {
+            Faults::NONE
+        }
     }
 }
 
@@ -315,23 +450,40 @@ impl Detector {
 mod tests {
     use super::*;
 
-    fn det() -> Detector {
-        let cfg = DetectorConfig {
+    fn cfg() -> DetectorConfig {
+        DetectorConfig {
             trigger_mps2: 0.1,
             quiet_s: 1.0,
             stuck_s: 0.5,
             offset_limit_mps2: 0.2,
             offset_tau_s: 2.0,
-        };
-        Detector::new(&cfg, 0.001, 20_000, 100.0).unwrap()
+            fault_hold_s: 1.0,
+        }
+    }
+
+    fn det() -> Detector {
+        Detector::new(&cfg(), 0.001, 20_000, 100.0).unwrap()
+    }
+
+    /// Deterministic sensor noise of -1, 0, +1 counts (xorshift32), never periodic.
+    struct Noise(u32);
+    impl Noise {
+        fn next(&mut self) -> i32 {
+            let mut x = self.0;
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            self.0 = x;
+            (x % 3) as i32 - 1
+        }
     }
 
     #[test]
-    fn stuck_sensor_raises_and_clears() {
+    fn stuck_sensor_raises_and_is_released_after_the_hold() {
         let mut d = det();
         let mut raised_at = None;
         for i in 0..100 {
-            let s = d.push(7);
+            let s = d.push(7, true);
             if s.raised.contains(Faults::STUCK) && raised_at.is_none() {
                 raised_at = Some(i);
             }
@@ -339,28 +491,114 @@ mod tests {
         // first push (7 after initial 0) is a change; 50 equal samples later it is stuck
         assert_eq!(raised_at, Some(50));
         assert!(d.faults().contains(Faults::STUCK));
-        d.push(8);
-        assert!(!d.faults().contains(Faults::STUCK));
+        // live again: still latched for the 1 s hold (100 samples), released at the 100th
+        let mut n = Noise(1);
+        let mut cleared_at = None;
+        for i in 0..300 {
+            let s = d.push(7 + 3 * n.next(), true);
+            if !s.cleared.is_empty() && cleared_at.is_none() {
+                assert_eq!(s.cleared, Faults::STUCK);
+                cleared_at = Some(i);
+            }
+        }
+        assert!(
+            cleared_at.is_some_and(|c| (99..110).contains(&c)),
+            "{cleared_at:?}"
+        );
+        assert!(d.faults().is_empty());
     }
 
     #[test]
-    fn clipping_raises_and_is_held() {
+    fn frozen_toggle_and_loop_raise_a_fault_and_noise_does_not() {
+        let patterns: [&[i32]; 3] = [&[0, 1], &[3, -2, 5, 0, 1], &[1, 1, 0, 0, 0, 2, 2, 1]];
+        for pat in patterns {
+            let mut d = det();
+            let mut raised_at = None;
+            for i in 0..1000 {
+                let s = d.push(pat[i % pat.len()], true);
+                if s.raised.contains(Faults::FROZEN) && raised_at.is_none() {
+                    raised_at = Some(i);
+                }
+            }
+            // 50-sample window after the first full period
+            assert!(
+                raised_at.is_some_and(|r| r <= 50 + pat.len()),
+                "{pat:?}: {raised_at:?}"
+            );
+            assert!(!d.faults().contains(Faults::STUCK), "{pat:?}");
+        }
+        // 1000 s of live noise: no fault at all
         let mut d = det();
-        let s = d.push(20_000);
-        assert!(s.raised.contains(Faults::CLIPPING));
-        assert_eq!(s.transition, Transition::Started);
-        assert!(d.push(-20_001).raised.is_empty(), "already raised");
+        let mut n = Noise(0x1234_5678);
+        for _ in 0..100_000 {
+            let s = d.push(n.next(), true);
+            assert!(s.raised.is_empty(), "{:?}", s.raised);
+        }
+    }
+
+    #[test]
+    fn clipping_at_a_saturation_below_full_scale() {
+        let mut d = Detector::new(&cfg(), 0.001, 15_000, 100.0).unwrap();
+        assert!(!d.push(14_999, true).raised.contains(Faults::CLIPPING));
+        let s = d.push(15_000, true);
+        assert!(s.raised.contains(Faults::CLIPPING) && s.clipped);
+        assert!(d.push(-15_001, true).raised.is_empty(), "already raised");
         assert!(d.faults().contains(Faults::CLIPPING));
+    }
+
+    #[test]
+    fn faults_are_not_released_with_the_end_of_their_event_nor_while_reports_wait() {
+        // saturation 1000 counts, offset limit 5 m/s²: the clip alone is the fault
+        let mut c = cfg();
+        c.offset_limit_mps2 = 5.0;
+        let det = || Detector::new(&c, 0.001, 1000, 100.0).unwrap();
+        let mut d = det();
+        assert_eq!(d.push(1000, true).transition, Transition::Started);
+        let mut n = Noise(9);
+        let mut end = None;
+        for i in 0..400 {
+            let s = d.push(n.next(), false);
+            assert!(s.cleared.is_empty(), "released while the end report waits");
+            if s.transition == Transition::Ended {
+                end = Some(i);
+            }
+        }
+        assert_eq!(end, Some(99));
+        assert!(d.faults().contains(Faults::CLIPPING));
+        // reports sent: released one hold (100 samples) after the end, not before
+        let mut cleared_at = None;
+        for i in 0..200 {
+            if !d.push(n.next(), true).cleared.is_empty() && cleared_at.is_none() {
+                cleared_at = Some(i);
+            }
+        }
+        assert_eq!(
+            cleared_at,
+            Some(0),
+            "the hold since the end has long passed"
+        );
+        let mut d = det();
+        d.push(1000, true);
+        let mut rel = None;
+        for i in 0..400 {
+            let s = d.push(n.next(), true);
+            assert!(s.transition != Transition::Ended || s.cleared.is_empty());
+            if !s.cleared.is_empty() {
+                rel = Some(i);
+            }
+        }
+        // end at 99, then 100 clean samples
+        assert_eq!(rel, Some(199));
     }
 
     #[test]
     fn quiet_time_ends_event() {
         let mut d = det();
-        assert_eq!(d.push(150).transition, Transition::Started);
+        assert_eq!(d.push(150, true).transition, Transition::Started);
         let mut ended = None;
+        let mut n = Noise(5);
         for i in 0..200 {
-            let v = if i % 2 == 0 { 3 } else { -3 };
-            if d.push(v).transition == Transition::Ended {
+            if d.push(3 * n.next(), true).transition == Transition::Ended {
                 ended = Some(i);
             }
         }
@@ -375,29 +613,73 @@ mod tests {
         let mut seen = false;
         for i in 0..2000 {
             let v = 300 + (i % 3);
-            seen |= d.push(v).raised.contains(Faults::OFFSET);
+            seen |= d.push(v, true).raised.contains(Faults::OFFSET);
         }
         assert!(seen);
         assert!((d.offset_counts() - 301.0).abs() < 2.0);
     }
 
+    /// An offset present from the start, with a 30 s time constant: flagged within 2 s (the
+    /// plain running mean took 1.1 τ, τ rounded up to 41 s: 45 s).
+    #[test]
+    fn offset_at_start_is_flagged_at_once() {
+        let mut c = cfg();
+        c.offset_tau_s = 30.0;
+        let mut d = Detector::new(&c, 0.001, 20_000, 100.0).unwrap();
+        let mut n = Noise(77);
+        let mut at = None;
+        for i in 0..6000 {
+            if d.push(300 + 5 * n.next(), true)
+                .raised
+                .contains(Faults::OFFSET)
+                && at.is_none()
+            {
+                at = Some(i);
+            }
+        }
+        assert!(at.is_some_and(|a| a < 200), "{at:?}");
+        // a step later on takes tau ln(0.3 / 0.1) = 1.1 tau (tau rounded to 2^12 samples),
+        // a few per cent more from the truncated Q8 increments
+        let mut d = Detector::new(&c, 0.001, 20_000, 100.0).unwrap();
+        let mut at = None;
+        for i in 0..20_000 {
+            let v = if i < 6000 { 0 } else { 300 } + 5 * n.next();
+            if d.push(v, true).raised.contains(Faults::OFFSET) && at.is_none() {
+                at = Some(i - 6000);
+            }
+        }
+        let t = f64::from(at.unwrap()) / 100.0;
+        let tau = 4096.0 / 100.0;
+        assert!(t >= tau * 3f64.ln() && t <= 1.1 * tau * 3f64.ln(), "{t} s");
+    }
+
     #[test]
     fn settings_are_checked() {
-        let mut cfg = DetectorConfig {
-            trigger_mps2: 0.1,
-            quiet_s: 1.0,
-            stuck_s: 0.0,
-            offset_limit_mps2: 0.2,
-            offset_tau_s: 2.0,
-        };
-        assert!(Detector::new(&cfg, 0.001, 20_000, 100.0).is_ok());
-        cfg.quiet_s = 0.0;
+        let mut c = cfg();
+        assert!(Detector::new(&c, 0.001, 20_000, 100.0).is_ok());
+        c.stuck_s = 0.0;
         assert_eq!(
-            Detector::new(&cfg, 0.001, 20_000, 100.0),
+            Detector::new(&c, 0.001, 20_000, 100.0),
+            Err(Error::DetectorSettingOutOfRange),
+            "stuck_s = 0 would disable the stuck and frozen checks"
+        );
+        c.stuck_s = 0.15;
+        assert_eq!(
+            Detector::new(&c, 0.001, 20_000, 100.0),
+            Err(Error::DetectorSettingOutOfRange),
+            "15 samples, below the 16-sample minimum"
+        );
+        c = cfg();
+        c.fault_hold_s = 0.0;
+        assert!(Detector::new(&c, 0.001, 20_000, 100.0).is_err());
+        c = cfg();
+        c.quiet_s = 0.0;
+        assert_eq!(
+            Detector::new(&c, 0.001, 20_000, 100.0),
             Err(Error::DetectorSettingOutOfRange)
         );
-        cfg.quiet_s = 1.0;
-        cfg.trigger_mps2 = f64::NAN;
-        assert!(Detector::new(&cfg, 0.001, 20_000, 100.0).is_err());
+        c.quiet_s = 1.0;
+        c.trigger_mps2 = f64::NAN;
+        assert!(Detector::new(&c, 0.001, 20_000, 100.0).is_err());
     }
 }

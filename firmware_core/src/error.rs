@@ -27,7 +27,8 @@ pub enum Error {
     DeckModeNeedsOneBridge,
     /// An alarm probability level is not in (0, 1), or caution is above stop.
     AlarmLevelOutOfRange,
-    /// A trigger, quiet time, stuck time or offset setting is negative, not finite or too large.
+    /// A trigger, quiet, stuck, hold or offset setting is out of range (stuck below 16
+    /// samples, quiet or hold of zero samples, not finite, negative or too large).
     DetectorSettingOutOfRange,
     /// The table buffer is shorter than its header, its declared length or its CRC.
     TableTruncated,
@@ -47,14 +48,59 @@ pub enum Error {
     TableEntries,
     /// The requested bridge frequency is outside the table's frequency range.
     FrequencyOutsideTable,
+    /// A table field passed the CRC but is outside its physical bounds (or not finite).
+    TableBounds(TableField),
+    /// An alarm threshold `α exp(β Φ⁻¹(p))` is not finite or above
+    /// [`crate::evaluator::MAX_THRESHOLD_M`] (an alarm that could never fire).
+    ThresholdOutOfRange,
     /// An output buffer is too small for the encoded bytes.
     BufferTooSmall,
     /// A message frame could not be decoded.
     MessageDecode,
 }
 
+/// The table field of [`Error::TableBounds`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableField {
+    /// An entry's frequency.
+    Frequency,
+    /// An entry's ln α.
+    LnAlpha,
+    /// An entry's β.
+    Beta,
+    /// An entry's record count.
+    Records,
+    /// An entry's mean critical SI.
+    MeanSi,
+    /// The train speed.
+    Speed,
+    /// The wheel-lift criterion.
+    WheelLift,
+    /// A campaign setting (components, damping, PGA grid, bisection, time step).
+    Campaign,
+}
+
+impl TableField {
+    /// Name and bounds, for messages.
+    pub const fn text(self) -> &'static str {
+        match self {
+            TableField::Frequency => "f_hz outside 0.1..=20 Hz",
+            TableField::LnAlpha => "ln_alpha outside ln(1e-3 m)..=ln(100 m)",
+            TableField::Beta => "beta outside 0.01..=3",
+            TableField::Records => "n_records below 2 or n_censored not below n_records",
+            TableField::MeanSi => "mean_si_l_m outside 1e-3..=100 m",
+            TableField::Speed => "speed_kmh outside 0..=600 km/h",
+            TableField::WheelLift => "wheel_lift_m outside (0, 0.1] m",
+            TableField::Campaign => "campaign setting out of range",
+        }
+    }
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Error::TableBounds(field) = self {
+            return write!(f, "table field out of physical bounds: {}", field.text());
+        }
         let s = match self {
             Error::PeriodOutOfRange => "period outside 0.05..=10 s",
             Error::DampingOutOfRange => "damping ratio outside (0, 0.5]",
@@ -67,7 +113,7 @@ impl fmt::Display for Error {
                 "alarm probability levels must satisfy 0 < caution <= stop < 1"
             }
             Error::DetectorSettingOutOfRange => {
-                "trigger, quiet, stuck or offset setting out of range"
+                "trigger, quiet, stuck, hold or offset setting out of range"
             }
             Error::TableTruncated => "table truncated",
             Error::TableLength => "table has trailing bytes after its CRC",
@@ -78,6 +124,8 @@ impl fmt::Display for Error {
             Error::TableDefinition => "table made with a different SI definition",
             Error::TableEntries => "table frequency entries invalid",
             Error::FrequencyOutsideTable => "bridge frequency outside the table range",
+            Error::TableBounds(_) => "table field out of physical bounds",
+            Error::ThresholdOutOfRange => "alarm threshold not finite or above 1000 m",
             Error::BufferTooSmall => "output buffer too small",
             Error::MessageDecode => "message frame does not decode",
         };

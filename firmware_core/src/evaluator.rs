@@ -3,7 +3,8 @@
 //! # Data flow per sample
 //!
 //! ```text
-//! raw counts --clamp ±full scale--> detector (event, stuck, clipping, offset)
+//! raw counts --clamp ±full scale--> detector (event, stuck/frozen, clipping at saturation,
+//!            offset; latched faults)
 //!            --shift to the bank range--> [ground mode: bridge SDOF per channel -> deck accel]
 //!            --> oscillator bank per channel (maxima only inside an event) --> SI sum (integer)
 //!            --> SI >= SI_caution / SI_stop ? latch crossing, p_f via libm, queue a message
@@ -30,10 +31,38 @@
 //!   deck acceleration.
 //! * Ground: the sensor measures ground acceleration; each of the `B` channels runs the
 //!   fixed-point SDOF of its bridge (frequency, damping) to get that bridge's deck acceleration.
+//!
+//! # Fail-safe semantics
+//!
+//! The unit is in one of four states ([`Output::state`], [`UnitState`]): `Normal`,
+//! `Caution`, `Stop` (a p_f level latched in the current event) and `Fault` (a fault flag is
+//! set: the evaluation is unknown, at least as severe as the level reported with it). A
+//! receiver may treat only `Normal` as safe ([`Output::is_safe`]).
+//!
+//! * Faults are latched ([`crate::alarm`]): a fault raised during an event stays set through
+//!   the event's end, is carried by the end-of-event [`Message::Status`] of every channel and
+//!   by [`Message::EventEnd`], and is released (one [`Message::FaultCleared`]) only after
+//!   that end message has left the queue and no fault condition has been seen for
+//!   `fault_hold_s` after the end. While a fault is latched the level of the faulted event is
+//!   held too, so a clipped STOP reads `Fault` with level `Stop` until the release.
+//! * Clipping during an event raises every channel's level at the clipped sample: to stop if
+//!   the channel's SI already reached its caution threshold, else to at least caution (a
+//!   reported gap during an event does the same). Once the sensor saturates the SI is a lower
+//!   bound of the true SI, and the part that is missing belongs to the strongest samples of
+//!   the record (the ones above the sensor's range); the SI increment they would have added
+//!   is not bounded by anything the unit measured. Below the caution threshold the measured
+//!   motion has not yet made derailment likely, so the unit asks for caution, not a stop;
+//!   once the caution threshold is reached, the measured SI alone already puts p_f at the
+//!   caution level and an unbounded, unmeasured increment can take it past stop, so the
+//!   fail-safe reading is stop. The crossings ([`Evaluator::crossings`]) stay those the
+//!   measured SI made; the raised level shows in [`Output::level`], the statuses and
+//!   [`Message::EventEnd`]'s `max_level`, with the clipping fault beside it.
 
 use heapless::Deque;
 
-use crate::alarm::{AlarmLevel, Crossing, Detector, DetectorConfig, Faults, Levels, Transition};
+use crate::alarm::{
+    AlarmLevel, Crossing, Detector, DetectorConfig, Faults, Levels, Transition, UnitState,
+};
 use crate::bridge::{BridgeDesign, BridgeState, GROUND_HEADROOM_BITS};
 use crate::error::Error;
 use crate::fragility::Fragility;
@@ -42,12 +71,27 @@ use crate::oscillator::INPUT_LIMIT;
 use crate::spectrum::{SpectrumDesign, SpectrumState};
 use crate::table::Table;
 
+/// Most bridge channels of one evaluator.
+pub const MAX_BRIDGES: usize = 16;
+
 /// Messages the evaluator holds until [`Evaluator::next_message`] takes them; when full, the
-/// oldest is dropped and counted ([`Evaluator::dropped_messages`]). One sample queues at most
-/// `2 B + 2` messages (two crossings per channel, a fault, an event start) and an event end
-/// `B + 1`: drained after every sample, 8 suffice for up to 3 channels. Latched crossings stay
-/// readable through [`Evaluator::crossings`] whatever happens to the queue.
-pub const QUEUE_CAPACITY: usize = 8;
+/// oldest is dropped and counted ([`Evaluator::dropped_messages`]); no message is ever lost
+/// uncounted. One sample queues at most `2 B + 2` messages (an event start, a fault, two
+/// crossings per channel; or a status per channel, the event end and a fault; or a release),
+/// one [`Evaluator::report_gap`] or [`Evaluator::report_clock`] one more: with the queue
+/// drained after every call, `2 · 16 + 4` = 36 lose nothing for up to [`MAX_BRIDGES`]
+/// channels. Latched crossings stay readable through [`Evaluator::crossings`] whatever
+/// happens to the queue.
+pub const QUEUE_CAPACITY: usize = 2 * MAX_BRIDGES + 4;
+
+/// Shortest clock interval [`Evaluator::report_clock`] measures the rate over, µs.
+pub const RATE_WINDOW_US: u64 = 1_000_000;
+/// Largest tolerated relative difference between the measured and the configured rate.
+pub const RATE_TOLERANCE: f64 = 0.02;
+/// Largest alarm threshold accepted, m of SI: no ground motion reaches it (the SI of a
+/// pseudo-velocity of 100 m/s over the whole 0.1..2.5 s band is 240 m), so a threshold above
+/// would be an alarm that can never fire.
+pub const MAX_THRESHOLD_M: f64 = 1000.0;
 
 /// Where the sensor is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,8 +118,11 @@ pub struct Config<const B: usize> {
     pub rate_hz: f64,
     /// m/s² per sensor count.
     pub lsb_mps2: f64,
-    /// Full scale, counts (1..=2^26); |raw| >= full scale is clipping.
+    /// Full scale, counts (1..=2^26): samples are clamped to ±full scale.
     pub full_scale_counts: i32,
+    /// Saturation level of the sensor, counts (1..=full scale); |raw| >= saturation is
+    /// clipping. Equal to the full scale unless the sensor saturates below the ADC's range.
+    pub saturation_counts: i32,
     /// Deck or ground mode.
     pub mode: Mode,
     /// The bridge channels.
@@ -100,9 +147,21 @@ pub struct Output {
 }
 
 impl Output {
-    /// Safe only if no level is latched and no fault is set: a fault is never "safe".
+    /// The unit's state: `Fault` whenever a fault is set, else the latched level.
+    pub fn state(&self) -> UnitState {
+        if !self.faults.is_empty() {
+            return UnitState::Fault;
+        }
+        match self.level {
+            AlarmLevel::Normal => UnitState::Normal,
+            AlarmLevel::Caution => UnitState::Caution,
+            AlarmLevel::Stop => UnitState::Stop,
+        }
+    }
+
+    /// Safe only in [`UnitState::Normal`]: no level latched and no fault set.
     pub fn is_safe(&self) -> bool {
-        self.level == AlarmLevel::Normal && self.faults.is_empty()
+        self.state() == UnitState::Normal
     }
 }
 
@@ -129,7 +188,11 @@ pub struct Evaluator<const N: usize, const B: usize> {
     sample: u64,
     event_start: u64,
     prev_ground: i32,
+    held: AlarmLevel,
+    rate_hz: f64,
+    clock: Option<(u64, u64)>,
     queue: Deque<Message, QUEUE_CAPACITY>,
+    ends_queued: u32,
     dropped: u32,
 }
 
@@ -139,7 +202,7 @@ pub type DeckEvaluator = Evaluator<{ crate::spectrum::DEFAULT_PERIODS }, 1>;
 const LEVELS: [AlarmLevel; 2] = [AlarmLevel::Caution, AlarmLevel::Stop];
 
 impl<const N: usize, const B: usize> Evaluator<N, B> {
-    const VALID_B: () = assert!(B >= 1 && B <= 255, "1..=255 bridge channels");
+    const VALID_B: () = assert!(B >= 1 && B <= MAX_BRIDGES, "1..=16 bridge channels");
 
     /// Designs the bank and bridge filters, takes α, β of each bridge frequency from `table`
     /// and turns the p_f levels into SI thresholds.
@@ -151,7 +214,8 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
         }
         let fs = cfg.full_scale_counts;
         let lsb_ok = cfg.lsb_mps2.is_finite() && cfg.lsb_mps2 > 0.0;
-        if !(1..=INPUT_LIMIT).contains(&fs) || !lsb_ok {
+        let sat = cfg.saturation_counts;
+        if !(1..=INPUT_LIMIT).contains(&fs) || !(1..=fs).contains(&sat) || !lsb_ok {
             return Err(Error::InputScaleOutOfRange);
         }
         cfg.levels.validate()?;
@@ -170,7 +234,7 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
             cfg.lsb_mps2 * pow2
         };
         let design = SpectrumDesign::<N>::new(cfg.rate_hz, bank_lsb)?;
-        let detector = Detector::new(&cfg.detector, cfg.lsb_mps2, fs, cfg.rate_hz)?;
+        let detector = Detector::new(&cfg.detector, cfg.lsb_mps2, sat, cfg.rate_hz)?;
         let mut channels = [Channel {
             spectrum: SpectrumState::new(),
             bridge_state: BridgeState::new(),
@@ -186,8 +250,15 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
         for (ch, spec) in channels.iter_mut().zip(cfg.bridges.iter()) {
             ch.bridge = BridgeDesign::new(spec.freq_hz, spec.damping, cfg.rate_hz)?;
             ch.fragility = Fragility::at(table, spec.freq_hz)?;
-            ch.thresholds = [cfg.levels.caution_pf, cfg.levels.stop_pf]
-                .map(|p| design.si_to_raw(ch.fragility.si_at_probability(p)).max(1));
+            let si = [cfg.levels.caution_pf, cfg.levels.stop_pf]
+                .map(|p| ch.fragility.si_at_probability(p));
+            if !si
+                .iter()
+                .all(|&t| t.is_finite() && t > 0.0 && t <= MAX_THRESHOLD_M)
+            {
+                return Err(Error::ThresholdOutOfRange);
+            }
+            ch.thresholds = si.map(|t| design.si_to_raw(t).max(1));
         }
         Ok(Self {
             design,
@@ -199,18 +270,36 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
             sample: 0,
             event_start: 0,
             prev_ground: 0,
+            held: AlarmLevel::Normal,
+            rate_hz: cfg.rate_hz,
+            clock: None,
             queue: Deque::new(),
+            ends_queued: 0,
             dropped: 0,
         })
     }
 
+    /// Queues `m`; when the queue is full the oldest message is dropped and counted.
     fn enqueue(&mut self, m: Message) {
         if self.queue.is_full() {
-            self.queue.pop_front();
+            if let Some(old) = self.queue.pop_front() {
+                self.left_queue(&old);
+            }
             self.dropped = self.dropped.saturating_add(1);
         }
-        // cannot fail after the pop above
-        let _ = self.queue.push_back(m);
+        if matches!(m, Message::EventEnd { .. }) {
+            self.ends_queued = self.ends_queued.saturating_add(1);
+        }
+        if self.queue.push_back(m).is_err() {
+            // unreachable after the pop above, counted all the same
+            self.dropped = self.dropped.saturating_add(1);
+        }
+    }
+
+    fn left_queue(&mut self, m: &Message) {
+        if matches!(m, Message::EventEnd { .. }) {
+            self.ends_queued = self.ends_queued.saturating_sub(1);
+        }
     }
 
     #[inline]
@@ -227,8 +316,9 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
     /// Never fails, never panics; any `i32` is accepted (clamped to ±full scale).
     #[inline]
     pub fn push(&mut self, raw: i32) -> Output {
-        let raw = raw.clamp(self.full_scale.wrapping_neg(), self.full_scale);
-        let step = self.detector.push(raw);
+        // max/min rather than clamp: no assertion (full_scale >= 1 by construction)
+        let raw = raw.max(self.full_scale.wrapping_neg()).min(self.full_scale);
+        let step = self.detector.push(raw, self.ends_queued == 0);
         match step.transition {
             Transition::Started => {
                 self.event_start = self.sample;
@@ -248,6 +338,14 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
             self.enqueue(Message::Fault {
                 sample: self.sample,
                 raised: step.raised,
+                active: self.detector.faults(),
+            });
+        }
+        if !step.cleared.is_empty() {
+            self.held = AlarmLevel::Normal;
+            self.enqueue(Message::FaultCleared {
+                sample: self.sample,
+                cleared: step.cleared,
                 active: self.detector.faults(),
             });
         }
@@ -276,8 +374,25 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
         if crossed {
             self.latch();
         }
+        if step.clipped && track {
+            self.raise_levels();
+        }
         self.sample = self.sample.wrapping_add(1);
         self.output()
+    }
+
+    /// The SI is a lower bound from here on (clipping, gap): every channel to stop if its SI
+    /// reached the caution threshold, else to at least caution.
+    fn raise_levels(&mut self) {
+        for ch in self.channels.iter_mut() {
+            let [caution, _] = ch.thresholds;
+            let lvl = if ch.spectrum.si_raw() >= caution {
+                AlarmLevel::Stop
+            } else {
+                AlarmLevel::Caution
+            };
+            ch.level = ch.level.max(lvl);
+        }
     }
 
     /// Whether SI of `ch` reached a threshold it has not latched yet.
@@ -290,18 +405,23 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
             .any(|(&t, c)| c.is_none() && si >= t)
     }
 
-    /// Latches every new crossing (p_f via libm) and queues the alarm messages.
+    /// Latches every new crossing (p_f via libm) and queues the alarm messages (each one
+    /// through the counting queue).
     fn latch(&mut self) {
         let sample = self.sample;
-        let mut msgs: heapless::Vec<Message, 8> = heapless::Vec::new();
-        for (i, ch) in self.channels.iter_mut().enumerate() {
+        for i in 0..B {
+            let mut msgs: [Option<Message>; 2] = [None; 2];
+            let Some(ch) = self.channels.get_mut(i) else {
+                continue;
+            };
             let si_raw = ch.spectrum.si_raw();
             let si_m = si_raw as f64 * self.design.si_unit_m();
-            for ((&t, c), &lvl) in ch
+            for (((&t, c), &lvl), slot) in ch
                 .thresholds
                 .iter()
                 .zip(ch.crossings.iter_mut())
                 .zip(LEVELS.iter())
+                .zip(msgs.iter_mut())
             {
                 if c.is_none() && si_raw >= t {
                     let p_f = ch.fragility.probability(si_m) as f32;
@@ -311,7 +431,7 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
                         p_f,
                     });
                     ch.level = ch.level.max(lvl);
-                    let _ = msgs.push(Message::Alarm {
+                    *slot = Some(Message::Alarm {
                         channel: u8::try_from(i).unwrap_or(u8::MAX),
                         level: lvl,
                         sample,
@@ -320,9 +440,9 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
                     });
                 }
             }
-        }
-        for m in msgs {
-            self.enqueue(m);
+            for m in msgs.into_iter().flatten() {
+                self.enqueue(m);
+            }
         }
     }
 
@@ -333,10 +453,15 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
             }
         }
         let max_level = self.level();
+        let faults = self.detector.faults();
+        if !faults.is_empty() {
+            self.held = max_level;
+        }
         self.enqueue(Message::EventEnd {
             sample: self.sample,
             started: self.event_start,
             max_level,
+            faults,
         });
         for ch in self.channels.iter_mut() {
             ch.spectrum.reset_peaks();
@@ -345,12 +470,13 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
         }
     }
 
+    /// Highest level of the current event, or of the last faulted event until its faults are
+    /// released.
     fn level(&self) -> AlarmLevel {
         self.channels
             .iter()
             .map(|c| c.level)
-            .max()
-            .unwrap_or(AlarmLevel::Normal)
+            .fold(self.held, AlarmLevel::max)
     }
 
     fn output(&self) -> Output {
@@ -368,6 +494,9 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
     /// flagged by `GAP` until a quiet time of good samples has passed outside an event.
     pub fn report_gap(&mut self, missing: u32) -> Output {
         let raised = self.detector.gap(missing);
+        if missing > 0 && self.detector.in_event() {
+            self.raise_levels();
+        }
         if !raised.is_empty() {
             self.enqueue(Message::Fault {
                 sample: self.sample,
@@ -379,9 +508,48 @@ impl<const N: usize, const B: usize> Evaluator<N, B> {
         self.output()
     }
 
+    /// The caller's monotonic clock reads `now_us` µs (any origin, called every second or
+    /// so): once at least [`RATE_WINDOW_US`] have passed since the previous reading the
+    /// samples pushed (and gaps reported) in between give the measured rate, and a difference
+    /// from the configured rate above [`RATE_TOLERANCE`] raises [`Faults::RATE`] (held until
+    /// a window measures the right rate again). A clock that goes backwards is a rate fault.
+    pub fn report_clock(&mut self, now_us: u64) -> Output {
+        match self.clock {
+            None => self.clock = Some((self.sample, now_us)),
+            Some((s0, t0)) => {
+                let wrong = if now_us < t0 {
+                    Some(true)
+                } else {
+                    let dt = now_us.wrapping_sub(t0);
+                    (dt >= RATE_WINDOW_US).then(|| {
+                        let n = self.sample.wrapping_sub(s0) as f64;
+                        let measured = n * 1e6 / dt as f64;
+                        // NaN compares false: wrong
+                        let within = (measured / self.rate_hz - 1.0).abs() <= RATE_TOLERANCE;
+                        !within
+                    })
+                };
+                if let Some(w) = wrong {
+                    self.clock = Some((self.sample, now_us));
+                    let raised = self.detector.rate_check(w);
+                    if !raised.is_empty() {
+                        self.enqueue(Message::Fault {
+                            sample: self.sample,
+                            raised,
+                            active: self.detector.faults(),
+                        });
+                    }
+                }
+            }
+        }
+        self.output()
+    }
+
     /// Takes the oldest queued message.
     pub fn next_message(&mut self) -> Option<Message> {
-        self.queue.pop_front()
+        let m = self.queue.pop_front()?;
+        self.left_queue(&m);
+        Some(m)
     }
 
     /// Messages dropped because the queue was full.
@@ -458,6 +626,7 @@ mod tests {
     use crate::oscillator::{ExactCoefficients, ReferenceSdof};
     use crate::spectrum::{grid_period, trapezoid_weight, DEFAULT_PERIODS, SI_DAMPING};
     use crate::table::Entry;
+    use crate::UnitState;
     use core::f64::consts::PI;
     extern crate std;
     use std::vec::Vec;
@@ -500,6 +669,7 @@ mod tests {
             rate_hz: rate,
             lsb_mps2: LSB,
             full_scale_counts: FS,
+            saturation_counts: FS,
             mode,
             bridges,
             levels: Levels {
@@ -512,8 +682,19 @@ mod tests {
                 stuck_s: 2.0,
                 offset_limit_mps2: 0.5,
                 offset_tau_s: 30.0,
+                fault_hold_s: 10.0,
             },
         }
+    }
+
+    /// Deterministic sensor noise of -1, 0, +1 counts (xorshift32): a live quiet sensor,
+    /// never periodic (an exact ±1 toggle would read as a frozen ADC).
+    fn noise(i: usize) -> i32 {
+        let mut x = (i as u32).wrapping_mul(0x9E37_79B9) ^ 0x5bd1_e995;
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        (x % 3) as i32 - 1
     }
 
     fn deck() -> DeckEvaluator {
@@ -563,7 +744,7 @@ mod tests {
     }
 
     /// Scripted stream: a 1 Hz sine at 0.06, 0.25 and 0.5 m/s² for 10 s each, then a quiet
-    /// tail of ±1 count. The expected crossing samples come from the f64 reference bank and the
+    /// tail of -1, 0, +1 counts of noise. The expected crossing samples come from the f64 reference bank and the
     /// closed-form thresholds SI_p = α exp(β Φ⁻¹(p)).
     fn scripted(i: usize, rate: f64) -> i32 {
         let t = i as f64 / rate;
@@ -571,7 +752,7 @@ mod tests {
             t if t < 10.0 => 0.06,
             t if t < 20.0 => 0.25,
             t if t < 30.0 => 0.5,
-            _ => return if i.is_multiple_of(2) { 1 } else { -1 },
+            _ => return noise(i),
         };
         (amp * (2.0 * PI * t).sin() / LSB).round() as i32
     }
@@ -636,7 +817,7 @@ mod tests {
                 assert_eq!(outs[s.sample as usize].level, AlarmLevel::Stop);
             }
         }
-        // the quiet tail (±1 count): 5 s = 500 inactive samples after the last active one
+        // the quiet tail (noise): 5 s = 500 inactive samples after the last active one
         let last = outs.last().unwrap();
         assert!(!last.in_event);
         assert_eq!(last.level, AlarmLevel::Normal);
@@ -672,9 +853,11 @@ mod tests {
             Message::EventEnd {
                 sample: last_active + 5 * per_s as u64,
                 started: start,
-                max_level: AlarmLevel::Stop
+                max_level: AlarmLevel::Stop,
+                faults: Faults::NONE,
             }
         );
+        assert!(last.is_safe());
     }
 
     #[test]
@@ -691,6 +874,252 @@ mod tests {
             found |= matches!(m, Message::Fault { raised, .. } if raised.contains(Faults::STUCK));
         }
         assert!(found);
+    }
+
+    /// 5 s of noise, a 1 Hz sine of `amp` m/s² for 10 s, then noise, as counts clamped to
+    /// ±`fs`.
+    fn strong(i: usize, amp: f64, fs: i32) -> i32 {
+        let t = i as f64 / RATE;
+        if (5.0..15.0).contains(&t) {
+            ((amp * (2.0 * PI * t).sin() / LSB).round() as i32).clamp(-fs, fs)
+        } else {
+            noise(i)
+        }
+    }
+
+    fn drain<const B: usize>(ev: &mut Evaluator<N, B>, into: &mut Vec<Message>) {
+        while let Some(m) = ev.next_message() {
+            into.push(m);
+        }
+    }
+
+    /// The reported case: a strong motion that reaches STOP unclipped; clipped by a sensor of
+    /// 0.1 m/s² range its measured SI stays below caution. It must never end "normal, no
+    /// faults": the level is raised at the clip, the fault and level are carried by the end
+    /// messages and held, and released only after the hold time, with a message.
+    #[test]
+    fn clipped_strong_motion_never_ends_safe() {
+        let b = [BridgeSpec {
+            freq_hz: 2.0,
+            damping: 0.05,
+        }];
+        let run = |fs: i32| {
+            let mut c = config(Mode::Deck, b);
+            c.full_scale_counts = fs;
+            c.saturation_counts = fs;
+            let mut ev = Evaluator::<N, 1>::new(&c, &flat_table()).unwrap();
+            let (mut outs, mut msgs) = (Vec::new(), Vec::new());
+            for i in 0..(55.0 * RATE) as usize {
+                outs.push(ev.push(strong(i, 3.0, fs)));
+                drain(&mut ev, &mut msgs);
+            }
+            (ev, outs, msgs)
+        };
+        let (ev, outs, _) = run(FS);
+        assert!(ev.crossings(0).unwrap()[1].is_none(), "reset at the end");
+        assert!(outs
+            .iter()
+            .any(|o| o.level == AlarmLevel::Stop && o.faults.is_empty()));
+
+        let (ev, outs, msgs) = run(100);
+        let thr = ev.thresholds_m(0).unwrap();
+        let first_clip = outs
+            .iter()
+            .position(|o| o.faults.contains(Faults::CLIPPING));
+        let first_clip = first_clip.unwrap();
+        let end = msgs.iter().find_map(|m| match *m {
+            Message::EventEnd {
+                sample,
+                max_level,
+                faults,
+                ..
+            } => Some((sample, max_level, faults)),
+            _ => None,
+        });
+        let (end, max_level, faults) = end.unwrap();
+        // the measured SI alone stayed below caution: no crossing message
+        assert!(!msgs.iter().any(|m| matches!(m, Message::Alarm { .. })));
+        let status = msgs.iter().find_map(|m| match m {
+            Message::Status(s) => Some(*s),
+            _ => None,
+        });
+        let status = status.unwrap();
+        assert!(
+            f64::from(status.si_m) < thr[0],
+            "{} vs {}",
+            status.si_m,
+            thr[0]
+        );
+        // ... yet the level rose to caution at the first clip, and the end reports it
+        assert_eq!(outs[first_clip].level, AlarmLevel::Caution);
+        assert_eq!(outs[first_clip].state(), UnitState::Fault);
+        assert_eq!(max_level, AlarmLevel::Caution);
+        assert!(faults.contains(Faults::CLIPPING));
+        assert!(status.faults.contains(Faults::CLIPPING));
+        assert_eq!(status.level, AlarmLevel::Caution);
+        // not safe from the first clip until one hold (10 s) after the end
+        let release = outs.iter().rposition(|o| !o.is_safe()).unwrap() + 1;
+        assert!(outs[first_clip..release].iter().all(|o| !o.is_safe()));
+        assert_eq!(release as u64, end + 1 + 10 * RATE as u64 - 1);
+        assert_eq!(outs[release - 1].level, AlarmLevel::Caution, "level held");
+        assert!(msgs.iter().any(
+            |m| matches!(m, Message::FaultCleared { sample, cleared, .. }
+            if *sample == release as u64 && cleared.contains(Faults::CLIPPING))
+        ));
+        assert!(outs.last().unwrap().is_safe());
+    }
+
+    /// Clipping once the SI has reached the caution threshold: stop at the clipped sample,
+    /// although the measured SI has not reached the stop threshold.
+    #[test]
+    fn clipping_above_the_caution_threshold_is_a_stop() {
+        let b = [BridgeSpec {
+            freq_hz: 2.0,
+            damping: 0.05,
+        }];
+        let mut c = config(Mode::Deck, b);
+        c.full_scale_counts = 1000;
+        c.saturation_counts = 1000;
+        let mut ev = Evaluator::<N, 1>::new(&c, &flat_table()).unwrap();
+        for i in 0..(40.0 * RATE) as usize {
+            let t = i as f64 / RATE;
+            let amp = if t < 20.0 { 0.25 } else { 5.0 };
+            let raw = ((amp * (2.0 * PI * t).sin() / LSB).round() as i32).clamp(-1000, 1000);
+            let out = ev.push(raw);
+            if out.faults.contains(Faults::CLIPPING) {
+                let [caution, stop] = ev.crossings(0).unwrap();
+                assert!(caution.is_some(), "caution crossed before the clip");
+                assert!(stop.is_none(), "stop not crossed by the measured SI");
+                assert_eq!(out.level, AlarmLevel::Stop);
+                return;
+            }
+            while ev.next_message().is_some() {}
+        }
+        panic!("never clipped");
+    }
+
+    /// Caution = stop on `B` ground-mode bridges of one frequency: 2 B alarms in one sample,
+    /// every one delivered (the old 8-entry buffer lost two of ten, uncounted).
+    fn all_alarms_arrive<const B: usize>() {
+        let mut c = config(
+            Mode::Ground,
+            [BridgeSpec {
+                freq_hz: 2.0,
+                damping: 0.05,
+            }; B],
+        );
+        c.levels = Levels {
+            caution_pf: 0.5,
+            stop_pf: 0.5,
+        };
+        let mut ev = Evaluator::<N, B>::new(&c, &flat_table()).unwrap();
+        let mut msgs = Vec::new();
+        for i in 0..(55.0 * RATE) as usize {
+            ev.push(strong(i, 3.0, FS));
+            drain(&mut ev, &mut msgs);
+        }
+        let alarms = msgs
+            .iter()
+            .filter(|m| matches!(m, Message::Alarm { .. }))
+            .count();
+        let statuses = msgs
+            .iter()
+            .filter(|m| matches!(m, Message::Status(_)))
+            .count();
+        assert_eq!(alarms, 2 * B);
+        assert_eq!(statuses, B);
+        assert_eq!(ev.dropped_messages(), 0);
+        // never drained: whatever did not fit is counted
+        let mut ev = Evaluator::<N, B>::new(&c, &flat_table()).unwrap();
+        for i in 0..(55.0 * RATE) as usize {
+            ev.push(strong(i, 3.0, FS));
+        }
+        let mut kept = Vec::new();
+        drain(&mut ev, &mut kept);
+        // start, 2 B alarms, B statuses, end
+        let produced = 1 + 3 * B + 1;
+        assert_eq!(kept.len() + ev.dropped_messages() as usize, produced);
+        assert_eq!(kept.len(), produced.min(QUEUE_CAPACITY));
+    }
+
+    #[test]
+    fn five_bridges_caution_equal_stop_lose_no_alarm() {
+        all_alarms_arrive::<5>();
+    }
+
+    #[test]
+    fn the_largest_bridge_count_loses_no_message() {
+        all_alarms_arrive::<MAX_BRIDGES>();
+    }
+
+    #[test]
+    fn saturation_below_full_scale_is_clipping() {
+        let b = [BridgeSpec {
+            freq_hz: 2.0,
+            damping: 0.05,
+        }];
+        let mut c = config(Mode::Deck, b);
+        c.saturation_counts = 15_000;
+        let mut ev = Evaluator::<N, 1>::new(&c, &flat_table()).unwrap();
+        assert!(!ev.push(14_999).faults.contains(Faults::CLIPPING));
+        assert!(ev.push(15_000).faults.contains(Faults::CLIPPING));
+        c.saturation_counts = FS + 1;
+        assert_eq!(
+            Evaluator::<N, 1>::new(&c, &flat_table()).err(),
+            Some(Error::InputScaleOutOfRange)
+        );
+    }
+
+    #[test]
+    fn a_frozen_adc_is_not_safe() {
+        let mut ev = deck();
+        let mut out = ev.push(0);
+        for i in 0..(10.0 * RATE) as usize {
+            out = ev.push((i % 2) as i32);
+        }
+        assert!(out.faults.contains(Faults::FROZEN));
+        assert!(!out.is_safe());
+    }
+
+    /// A 100 Hz stream into an evaluator configured for 200 Hz: the caller's clock shows it.
+    #[test]
+    fn a_wrong_sample_rate_is_a_fault_when_a_clock_is_reported() {
+        for (rate_in, expect) in [(100u64, true), (200, false), (197, false), (190, true)] {
+            let mut ev = deck_at(RATE_200);
+            let mut out = ev.report_clock(5_000_000);
+            for i in 1..=(5 * rate_in) {
+                ev.push(noise(i as usize));
+                // clock read every 10 samples of the true rate
+                if i % 10 == 0 {
+                    out = ev.report_clock(5_000_000 + i * 1_000_000 / rate_in);
+                }
+            }
+            assert_eq!(out.faults.contains(Faults::RATE), expect, "{rate_in} Hz");
+        }
+        let mut ev = deck();
+        ev.report_clock(1_000);
+        assert!(ev.report_clock(999).faults.contains(Faults::RATE));
+    }
+
+    #[test]
+    fn thresholds_that_cannot_be_reached_are_refused() {
+        let b = [BridgeSpec {
+            freq_hz: 2.0,
+            damping: 0.05,
+        }];
+        let mut t = flat_table();
+        for e in t.entries.iter_mut() {
+            e.ln_alpha = 4.5; // 90 m, inside the table bounds
+            e.beta = 3.0;
+        }
+        let mut c = config(Mode::Deck, b);
+        c.levels.stop_pf = 0.99; // 90 m · e^{3 · 2.33} = 9.6e4 m
+        assert_eq!(
+            Evaluator::<N, 1>::new(&c, &t).err(),
+            Some(Error::ThresholdOutOfRange)
+        );
+        c.levels.stop_pf = 0.5;
+        assert!(Evaluator::<N, 1>::new(&c, &t).is_ok());
     }
 
     #[test]

@@ -50,9 +50,9 @@ pub mod oscillator;
 pub mod spectrum;
 pub mod table;
 
-pub use alarm::{AlarmLevel, Crossing, DetectorConfig, Faults, Levels};
+pub use alarm::{AlarmLevel, Crossing, DetectorConfig, Faults, Levels, UnitState};
 pub use bridge::{BridgeDesign, BridgeState};
-pub use error::Error;
+pub use error::{Error, TableField};
 pub use evaluator::{BridgeSpec, Config, DeckEvaluator, Evaluator, Mode, Output};
 pub use fragility::{normal_cdf, normal_quantile, Fragility};
 pub use message::{Message, Status};

@@ -3,6 +3,16 @@
 //! A frame is `COBS(postcard(Message))` followed by one `0x00` delimiter; it never contains
 //! another zero byte, so a receiver splits the byte stream at zeros ([`FrameDecoder`]). Every
 //! frame fits [`MAX_FRAME`] bytes. Floating-point fields are f32 (SI in m, p_f, m/s²).
+//!
+//! The encoder is written out here rather than taken from postcard's serializer, whose
+//! slice flavours keep panicking paths in the device image: postcard's wire format (variant
+//! index and `u64` as varints, `u8`/`bool` as one byte, `f32` as 4 little-endian bytes, fields
+//! in declaration order), then COBS. The decoder is postcard's (host side and the tests
+//! compare the two byte for byte).
+//!
+//! Layout version [`MESSAGE_FORMAT_VERSION`] = 2: `EventEnd` carries the fault flags latched
+//! in the event, `FaultCleared` (variant 5) reports the release of latched faults. Version 1
+//! had neither; variants 0..=3 are unchanged.
 
 use serde::{Deserialize, Serialize};
 
@@ -11,6 +21,9 @@ use crate::error::Error;
 
 /// Largest encoded frame, bytes (delimiter included).
 pub const MAX_FRAME: usize = 64;
+
+/// Version of the message layout (variants and fields).
+pub const MESSAGE_FORMAT_VERSION: u16 = 2;
 
 /// A channel's state at a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -75,16 +88,166 @@ pub enum Message {
         sample: u64,
         /// Sample index of the start.
         started: u64,
-        /// Highest level reached over the channels.
+        /// Highest level reached over the channels (raised by clipping or gaps).
         max_level: AlarmLevel,
+        /// Fault flags latched at the end (every fault raised during the event among them).
+        faults: Faults,
     },
+    /// Latched faults were released (see [`crate::alarm`]); `active` is what remains (none).
+    FaultCleared {
+        /// Sample index.
+        sample: u64,
+        /// Flags released.
+        cleared: Faults,
+        /// All flags now set.
+        active: Faults,
+    },
+}
+
+/// Largest postcard encoding of a message, bytes (a status: 1 + 10 + 4 + 20).
+const MAX_RAW: usize = 40;
+
+/// A fixed buffer written front to back; writing past its end only sets `over`.
+struct Raw {
+    buf: [u8; MAX_RAW],
+    len: usize,
+    over: bool,
+}
+
+impl Raw {
+    fn byte(&mut self, b: u8) {
+        match self.buf.get_mut(self.len) {
+            Some(slot) => {
+                *slot = b;
+                self.len = self.len.wrapping_add(1);
+            }
+            None => self.over = true,
+        }
+    }
+
+    fn varint(&mut self, mut v: u64) {
+        while v >= 0x80 {
+            self.byte((v as u8) | 0x80);
+            v >>= 7;
+        }
+        self.byte(v as u8);
+    }
+
+    fn f32(&mut self, x: f32) {
+        for b in x.to_le_bytes() {
+            self.byte(b);
+        }
+    }
+
+    fn level(&mut self, l: AlarmLevel) {
+        self.varint(l as u64);
+    }
+}
+
+/// postcard bytes of `msg`.
+fn serialise(msg: &Message) -> Raw {
+    let mut w = Raw {
+        buf: [0; MAX_RAW],
+        len: 0,
+        over: false,
+    };
+    match *msg {
+        Message::EventStart { sample } => {
+            w.varint(0);
+            w.varint(sample);
+        }
+        Message::Alarm {
+            channel,
+            level,
+            sample,
+            si_m,
+            p_f,
+        } => {
+            w.varint(1);
+            w.byte(channel);
+            w.level(level);
+            w.varint(sample);
+            w.f32(si_m);
+            w.f32(p_f);
+        }
+        Message::Fault {
+            sample,
+            raised,
+            active,
+        } => {
+            w.varint(2);
+            w.varint(sample);
+            w.byte(raised.0);
+            w.byte(active.0);
+        }
+        Message::Status(s) => {
+            w.varint(3);
+            w.varint(s.sample);
+            w.byte(s.channel);
+            w.level(s.level);
+            w.byte(s.faults.0);
+            w.byte(u8::from(s.in_event));
+            for x in [s.si_m, s.p_f, s.asi_mps, s.psa_mps2, s.peak_deck_mps2] {
+                w.f32(x);
+            }
+        }
+        Message::EventEnd {
+            sample,
+            started,
+            max_level,
+            faults,
+        } => {
+            w.varint(4);
+            w.varint(sample);
+            w.varint(started);
+            w.level(max_level);
+            w.byte(faults.0);
+        }
+        Message::FaultCleared {
+            sample,
+            cleared,
+            active,
+        } => {
+            w.varint(5);
+            w.varint(sample);
+            w.byte(cleared.0);
+            w.byte(active.0);
+        }
+    }
+    w
+}
+
+/// COBS of `src` followed by the `0x00` delimiter into `out`; its length.
+fn cobs(src: &[u8], out: &mut [u8]) -> Result<usize, Error> {
+    let too_small = Error::BufferTooSmall;
+    let mut code_at = 0usize;
+    let mut w = 1usize;
+    let mut code = 1u8;
+    for &b in src {
+        if b != 0 {
+            *out.get_mut(w).ok_or(too_small)? = b;
+            w = w.wrapping_add(1);
+            code = code.wrapping_add(1);
+        }
+        if b == 0 || code == 0xFF {
+            *out.get_mut(code_at).ok_or(too_small)? = code;
+            code_at = w;
+            w = w.wrapping_add(1);
+            code = 1;
+        }
+    }
+    *out.get_mut(code_at).ok_or(too_small)? = code;
+    *out.get_mut(w).ok_or(too_small)? = 0;
+    Ok(w.wrapping_add(1))
 }
 
 /// Encodes `msg` as one COBS frame (with its `0x00` delimiter) into `out`; returns its length.
 pub fn encode(msg: &Message, out: &mut [u8]) -> Result<usize, Error> {
-    postcard::to_slice_cobs(msg, out)
-        .map(|s| s.len())
-        .map_err(|_| Error::BufferTooSmall)
+    let raw = serialise(msg);
+    if raw.over {
+        return Err(Error::BufferTooSmall);
+    }
+    cobs(raw.buf.get(..raw.len).ok_or(Error::BufferTooSmall)?, out)
 }
 
 /// Decodes one frame (COBS bytes, with or without the trailing delimiter). The buffer is
@@ -147,8 +310,9 @@ impl FrameDecoder {
 #[cfg(test)]
 mod tests {
     use super::*;
+    extern crate std;
 
-    fn all() -> [Message; 5] {
+    fn all() -> [Message; 6] {
         [
             Message::EventStart { sample: 12 },
             Message::Alarm {
@@ -179,13 +343,52 @@ mod tests {
                 sample: 99,
                 started: 12,
                 max_level: AlarmLevel::Caution,
+                faults: Faults::CLIPPING,
+            },
+            Message::FaultCleared {
+                sample: 1 << 40,
+                cleared: Faults::CLIPPING.with(Faults::GAP),
+                active: Faults::NONE,
             },
         ]
     }
 
+    /// The hand-written encoder gives postcard's bytes (serde derive, COBS flavour).
+    #[test]
+    fn encoder_matches_postcard() {
+        let mut extra = std::vec::Vec::from(all());
+        for sample in [0u64, 127, 128, 16_383, 16_384, u64::MAX / 3] {
+            for level in [AlarmLevel::Normal, AlarmLevel::Caution, AlarmLevel::Stop] {
+                extra.push(Message::Alarm {
+                    channel: 0,
+                    level,
+                    sample,
+                    si_m: 0.0,
+                    p_f: -0.0,
+                });
+                extra.push(Message::EventStart { sample });
+            }
+        }
+        for m in extra {
+            let mut a = [0u8; MAX_FRAME];
+            let mut b = [0u8; MAX_FRAME];
+            let n = encode(&m, &mut a).unwrap();
+            let k = postcard::to_slice_cobs(&m, &mut b).unwrap().len();
+            assert_eq!(&a[..n], &b[..k], "{m:?}");
+        }
+        // a long zero-free block (COBS code 0xFF) against the reference algorithm
+        let src: std::vec::Vec<u8> = (1..=255u8).chain(1..=20).collect();
+        let mut out = [0u8; 300];
+        let n = cobs(&src, &mut out).unwrap();
+        assert_eq!(out[0], 0xFF);
+        assert_eq!(out[255], 22);
+        assert_eq!(n, 1 + 254 + 1 + 21 + 1);
+        assert!(out[..n - 1].iter().all(|&b| b != 0));
+    }
+
     #[test]
     fn frames_round_trip_through_a_stream() {
-        let mut stream = [0u8; 5 * MAX_FRAME];
+        let mut stream = [0u8; 6 * MAX_FRAME];
         let mut n = 0;
         for m in all() {
             let k = encode(&m, &mut stream[n..n + MAX_FRAME]).unwrap();
@@ -195,7 +398,7 @@ mod tests {
             n += k;
         }
         let mut dec = FrameDecoder::new();
-        let mut got = heapless::Vec::<Message, 5>::new();
+        let mut got = heapless::Vec::<Message, 6>::new();
         for &b in &stream[..n] {
             if let Some(r) = dec.push(b) {
                 got.push(r.unwrap()).unwrap();

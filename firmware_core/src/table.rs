@@ -13,13 +13,20 @@
 //!
 //! Decoding refuses (error value, never a panic): short or over-long buffers, wrong magic,
 //! another version, a CRC mismatch, a body that does not decode exactly, an SI definition other
-//! than [`SiDefinition::REFERENCE`], and invalid entries (empty, frequencies not strictly
-//! increasing, non-finite values, β <= 0, censored > records).
+//! than [`SiDefinition::REFERENCE`], invalid entries (empty, frequencies not strictly
+//! increasing, non-finite values, β <= 0, censored > records), and any field outside its
+//! physical bounds ([`Error::TableBounds`] naming the field, bounds in [`Table::check_bounds`]).
 
 use heapless::{String, Vec};
 use serde::{Deserialize, Serialize};
 
-use crate::error::Error;
+use crate::error::{Error, TableField};
+
+const F_HZ: core::ops::RangeInclusive<f32> = 0.1..=20.0;
+const LN_ALPHA: core::ops::RangeInclusive<f32> = -6.907_755..=4.605_17;
+const BETA: core::ops::RangeInclusive<f32> = 0.01..=3.0;
+const MEAN_SI_M: core::ops::RangeInclusive<f32> = 1e-3..=100.0;
+const SPEED_KMH: core::ops::RangeInclusive<f32> = 0.0..=600.0;
 
 /// Magic bytes at offset 0.
 pub const MAGIC: [u8; 4] = *b"DRFT";
@@ -221,7 +228,61 @@ impl Table {
             }
             prev = e.f_hz;
         }
-        Ok(())
+        self.check_bounds().map_err(Error::TableBounds)
+    }
+
+    /// Checks the physical bounds of the table fields after the CRC (a table can be framed
+    /// correctly and still be absurd). Each range is wide enough for any bridge, vehicle and
+    /// ground-motion set the method covers and narrow enough to refuse values that would make
+    /// the alarms meaningless:
+    ///
+    /// | field | bounds | why |
+    /// |---|---|---|
+    /// | `f_hz` | 0.1..=20 Hz | lateral bridge frequencies; the evaluator uses 0.5..=5 |
+    /// | `ln_alpha` | ln 1e-3..=ln 100 (α in m) | a median critical deck SI of 1 mm is sensor noise; 100 m is ten times the largest median of the campaign tables (9 m) |
+    /// | `beta` | 0.01..=3 | lognormal dispersions of fragility fits are 0.1..1; 1e-45 is a step function, 3 spans a factor 20 per σ |
+    /// | `n_records` | >= 2, `n_censored < n_records` | a dispersion needs two records, a median one that derailed |
+    /// | `mean_si_l_m` | 1e-3..=100 m | as α |
+    /// | `speed_kmh` | 0..=600 km/h | standing to above the rail speed record |
+    /// | `wheel_lift_m` | (0, 0.1] m | the criterion is a lift of centimetres (flange height) |
+    /// | campaign | 1..=2 components, damping (0, 0.5], 0 < PGA start, step; start <= cap <= 1000 m/s², dt in (0, 0.01] s | settings that ran |
+    ///
+    /// Every field is checked to be finite (a range test refuses NaN).
+    /// Returns the first field outside its bounds.
+    pub fn check_bounds(&self) -> Result<(), TableField> {
+        fn check(ok: bool, f: TableField) -> Result<(), TableField> {
+            if ok {
+                Ok(())
+            } else {
+                Err(f)
+            }
+        }
+        for e in &self.entries {
+            check(F_HZ.contains(&e.f_hz), TableField::Frequency)?;
+            check(LN_ALPHA.contains(&e.ln_alpha), TableField::LnAlpha)?;
+            check(BETA.contains(&e.beta), TableField::Beta)?;
+            check(
+                e.n_records >= 2 && e.n_censored < e.n_records,
+                TableField::Records,
+            )?;
+            check(MEAN_SI_M.contains(&e.mean_si_l_m), TableField::MeanSi)?;
+        }
+        check(SPEED_KMH.contains(&self.speed_kmh), TableField::Speed)?;
+        check(
+            self.wheel_lift_m > 0.0 && self.wheel_lift_m <= 0.1,
+            TableField::WheelLift,
+        )?;
+        let c = &self.campaign;
+        let campaign_ok = (1..=2).contains(&c.components)
+            && c.bridge_damping > 0.0
+            && c.bridge_damping <= 0.5
+            && c.pga_start_mps2 > 0.0
+            && c.pga_step_mps2 > 0.0
+            && c.pga_start_mps2 <= c.pga_cap_mps2
+            && c.pga_cap_mps2 <= 1000.0
+            && c.dt_s > 0.0
+            && c.dt_s <= 0.01;
+        check(campaign_ok, TableField::Campaign)
     }
 
     /// Decodes and validates a table from exactly its bytes.
@@ -433,6 +494,46 @@ mod tests {
         assert_eq!(buf[35] as usize, "test-vehicle".len());
         // CRC32/ISO-HDLC check value
         assert_eq!(CRC32.checksum(b"123456789"), 0xCBF4_3926);
+    }
+
+    /// The body re-framed with a correct header and CRC: only the validation can refuse it.
+    fn framed(t: &Table) -> StdVec<u8> {
+        let mut body = [0u8; MAX_TABLE_BYTES];
+        let n = postcard::to_slice(t, &mut body).unwrap().len();
+        let mut c = b"DRFT".to_vec();
+        c.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        c.extend_from_slice(&(n as u32).to_le_bytes());
+        c.extend_from_slice(&body[..n]);
+        let crc = CRC32.checksum(&c);
+        c.extend_from_slice(&crc.to_le_bytes());
+        c
+    }
+
+    /// Tables that pass the CRC but are physically absurd are refused, naming the field.
+    #[test]
+    fn absurd_tables_with_a_good_crc_are_refused() {
+        type Edit = fn(&mut Table);
+        let cases: [(Edit, TableField); 8] = [
+            (|t| t.entries[2].ln_alpha = 60.0, TableField::LnAlpha),
+            (|t| t.entries[2].beta = 1e-45, TableField::Beta),
+            (|t| t.entries[0].beta = 4.0, TableField::Beta),
+            (|t| t.speed_kmh = f32::NAN, TableField::Speed),
+            (|t| t.entries[3].n_records = 0, TableField::Records),
+            (|t| t.entries[5].mean_si_l_m = -0.2, TableField::MeanSi),
+            (|t| t.entries[0].f_hz = 0.01, TableField::Frequency),
+            (|t| t.campaign.dt_s = f32::INFINITY, TableField::Campaign),
+        ];
+        assert!(Table::decode(&framed(&test_table())).is_ok());
+        for (edit, field) in cases {
+            let mut t = test_table();
+            edit(&mut t);
+            assert_eq!(t.validate(), Err(Error::TableBounds(field)));
+            assert_eq!(
+                Table::decode(&framed(&t)),
+                Err(Error::TableBounds(field)),
+                "{field:?}"
+            );
+        }
     }
 
     #[test]

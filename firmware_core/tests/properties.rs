@@ -30,12 +30,12 @@ fn table() -> impl Strategy<Value = Table> {
         0.0f32..400.0,
         prop::collection::vec(
             (
-                0.01f32..0.5,
+                0.01f32..0.3,
                 -5.0f32..2.0,
                 0.01f32..2.0,
+                2u16..500,
                 0u16..500,
-                0u16..500,
-                0.0f32..5.0,
+                0.01f32..5.0,
             ),
             1..MAX_ENTRIES,
         ),
@@ -43,19 +43,19 @@ fn table() -> impl Strategy<Value = Table> {
     )
         .prop_map(|(v, t, g, hash, speed, raw, mle)| {
             let mut entries = HVec::new();
-            let mut f = 0.0f32;
+            let mut f = 0.1f32;
             for (df, la, b, n, c, m) in raw {
-                f += df;
                 entries
                     .push(Entry {
                         f_hz: f,
                         ln_alpha: la,
                         beta: b,
-                        n_records: n.max(c),
-                        n_censored: c.min(n),
+                        n_records: n,
+                        n_censored: c % n,
                         mean_si_l_m: m,
                     })
                     .unwrap();
+                f += df;
             }
             Table {
                 definition: SiDefinition::REFERENCE,
@@ -140,7 +140,8 @@ proptest! {
         let msgs = [
             Message::Alarm { channel: ch, level: AlarmLevel::Caution, sample, si_m: si, p_f: p },
             Message::Fault { sample, raised: Faults(f), active: Faults(f) },
-            Message::EventEnd { sample, started: sample / 2, max_level: AlarmLevel::Stop },
+            Message::EventEnd { sample, started: sample / 2, max_level: AlarmLevel::Stop, faults: Faults(f) },
+            Message::FaultCleared { sample, cleared: Faults(f), active: Faults(!f) },
         ];
         for m in msgs {
             let mut buf = [0u8; MAX_FRAME];
@@ -228,10 +229,11 @@ proptest! {
             rate_hz: 100.0,
             lsb_mps2: 1e-3,
             full_scale_counts: 1 << 19,
+            saturation_counts: 1 << 19,
             mode: if ground { Mode::Ground } else { Mode::Deck },
             bridges: [BridgeSpec { freq_hz: 1.7, damping: 0.05 }],
             levels: Levels { caution_pf: 0.1, stop_pf: 0.5 },
-            detector: DetectorConfig { trigger_mps2: 0.05, quiet_s: 0.5, stuck_s: 0.2, offset_limit_mps2: 1.0, offset_tau_s: 5.0 },
+            detector: DetectorConfig { trigger_mps2: 0.05, quiet_s: 0.5, stuck_s: 0.2, offset_limit_mps2: 1.0, offset_tau_s: 5.0, fault_hold_s: 0.5 },
         };
         let mut ev = Evaluator::<N, 1>::new(&cfg, &table).unwrap();
         let mut last = 0.0f64;
@@ -308,6 +310,7 @@ proptest! {
         rate in maybe(45.0..1050.0),
         lsb in maybe(1e-5..1e-2),
         fs in prop_oneof![9 => 1000i32..(1 << 26), 1 => any::<i32>()],
+        sat in prop_oneof![9 => 500i32..(1 << 26), 1 => any::<i32>()],
         f in maybe(0.4..5.2),
         xi in maybe(0.02..0.55),
         c in maybe(0.01..0.5),
@@ -337,10 +340,11 @@ proptest! {
             rate_hz: rate,
             lsb_mps2: lsb,
             full_scale_counts: fs,
+            saturation_counts: sat,
             mode: if ground { Mode::Ground } else { Mode::Deck },
             bridges: [BridgeSpec { freq_hz: f, damping: xi }],
             levels: Levels { caution_pf: c, stop_pf: s },
-            detector: DetectorConfig { trigger_mps2: trig, quiet_s: quiet, stuck_s: quiet, offset_limit_mps2: trig, offset_tau_s: quiet },
+            detector: DetectorConfig { trigger_mps2: trig, quiet_s: quiet, stuck_s: quiet, offset_limit_mps2: trig, offset_tau_s: quiet, fault_hold_s: quiet },
         };
         if let Ok(mut ev) = Evaluator::<N, 1>::new(&cfg, &table) {
             for x in [i32::MIN, -1, 0, 1, i32::MAX, 7, 7, 7] {
@@ -349,6 +353,99 @@ proptest! {
             ev.report_gap(u32::MAX);
             ev.push(0);
             let _ = ev.status(0);
+        }
+    }
+}
+
+/// A value of a table field: mostly inside a wide plausible range, sometimes anything.
+fn field(r: core::ops::Range<f32>) -> impl Strategy<Value = f32> {
+    prop_oneof![8 => r, 1 => prop::num::f32::ANY, 1 => prop::sample::select(vec![0.0f32, -0.0, 60.0, 1e-45, -1.0, f32::MAX])]
+}
+
+/// Tables whose fields go well beyond the physical bounds (and to NaN, infinities).
+fn wild_table() -> impl Strategy<Value = Table> {
+    (
+        table(),
+        prop::collection::vec(
+            (
+                field(-10.0..10.0),
+                field(-0.5..5.0),
+                0u16..4,
+                field(-1.0..200.0),
+            ),
+            1..4,
+        ),
+        field(-10.0..1000.0),
+    )
+        .prop_map(|(mut t, wild, speed)| {
+            for (e, (la, b, n, m)) in t.entries.iter_mut().zip(wild) {
+                e.ln_alpha = la;
+                e.beta = b;
+                e.n_records = n;
+                e.n_censored = e.n_censored.min(n);
+                e.mean_si_l_m = m;
+            }
+            t.speed_kmh = speed;
+            t
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// Every table that is accepted (validated, and decoded from a correctly framed body)
+    /// has fields inside the physical bounds and yields, for any bridge frequency it covers
+    /// and any levels, either a typed refusal or finite SI thresholds with
+    /// 0 < caution <= stop <= 1000 m at which p_f equals the level.
+    #[test]
+    fn every_accepted_table_yields_finite_thresholds_in_range(
+        t in wild_table(),
+        u in 0.0f64..=1.0,
+        c in 0.001f64..0.5,
+        s in 0.5f64..0.999,
+    ) {
+        let mut body = [0u8; MAX_TABLE_BYTES];
+        let n = postcard::to_slice(&t, &mut body).unwrap().len();
+        let decoded = Table::decode(&frame(&body[..n]));
+        prop_assert_eq!(decoded.is_ok(), t.validate().is_ok());
+        let Ok(t) = decoded else { return Ok(()); };
+        for e in &t.entries {
+            prop_assert!(e.ln_alpha.is_finite() && (-6.91..=4.61).contains(&e.ln_alpha));
+            prop_assert!((0.01..=3.0).contains(&e.beta));
+            prop_assert!(e.n_records >= 2 && e.n_censored < e.n_records);
+            prop_assert!((1e-3..=100.0).contains(&e.mean_si_l_m));
+        }
+        prop_assert!((0.0..=600.0).contains(&t.speed_kmh));
+        let lo = f64::from(t.entries.first().unwrap().f_hz).max(0.5);
+        let hi = f64::from(t.entries.last().unwrap().f_hz).min(5.0);
+        if lo > hi {
+            return Ok(());
+        }
+        let f = lo + u * (hi - lo);
+        let cfg = Config {
+            rate_hz: 100.0,
+            lsb_mps2: 1e-3,
+            full_scale_counts: 20_000,
+            saturation_counts: 20_000,
+            mode: Mode::Deck,
+            bridges: [BridgeSpec { freq_hz: f, damping: 0.05 }],
+            levels: Levels { caution_pf: c, stop_pf: s },
+            detector: DetectorConfig { trigger_mps2: 0.05, quiet_s: 10.0, stuck_s: 2.0, offset_limit_mps2: 0.2, offset_tau_s: 30.0, fault_hold_s: 10.0 },
+        };
+        match Evaluator::<N, 1>::new(&cfg, &t) {
+            Ok(ev) => {
+                let [tc, ts] = ev.thresholds_m(0).unwrap();
+                prop_assert!(tc.is_finite() && ts.is_finite());
+                prop_assert!(tc > 0.0 && tc <= ts && ts <= 1000.0 * (1.0 + 1e-9), "{} {}", tc, ts);
+                let fr = ev.fragility(0).unwrap();
+                // thresholds are rounded up to the integer SI unit: p_f there is the level
+                // or a hair above
+                for (thr, p) in [(tc, c), (ts, s)] {
+                    let q = fr.probability(thr);
+                    prop_assert!(q >= p - 1e-9 && q <= p + 1e-3, "p_f {} at level {}", q, p);
+                }
+            }
+            Err(e) => prop_assert_eq!(e, firmware_core::Error::ThresholdOutOfRange),
         }
     }
 }

@@ -9,7 +9,8 @@
 //! {"type":"alarm","channel":0,"level":"caution","sample":1034,"t_s":10.34,"si_m":0.1893,"p_f":0.1004}
 //! {"type":"fault","sample":1040,"t_s":10.4,"raised":["clipping"],"active":["clipping"]}
 //! {"type":"status","channel":0,"sample":3577,"level":"stop","faults":[],"in_event":false,"si_m":..,"p_f":..,"asi_mps":..,"psa_mps2":..,"peak_deck_mps2":..}
-//! {"type":"event_end","sample":3577,"started":812,"max_level":"stop"}
+//! {"type":"event_end","sample":3577,"started":812,"max_level":"stop","faults":[]}
+//! {"type":"fault_cleared","sample":4577,"t_s":45.77,"cleared":["clipping"],"active":[]}
 //! {"type":"error","offset":4711,"reason":"message frame does not decode"}
 //! ```
 //!
@@ -116,7 +117,7 @@ pub fn level_name(l: AlarmLevel) -> &'static str {
     }
 }
 
-/// Names of the set fault flags (`stuck`, `clipping`, `gap`, `offset`, and `bit<k>` for any
+/// Names of the set fault flags (`stuck`, `clipping`, `gap`, `offset`, `frozen`, `rate`, and `bit<k>` for any
 /// other bit).
 pub fn fault_names(f: Faults) -> Vec<String> {
     (0..8)
@@ -126,6 +127,8 @@ pub fn fault_names(f: Faults) -> Vec<String> {
             2 => "clipping".to_string(),
             4 => "gap".to_string(),
             8 => "offset".to_string(),
+            16 => "frozen".to_string(),
+            32 => "rate".to_string(),
             _ => format!("bit{k}"),
         })
         .collect()
@@ -224,12 +227,28 @@ pub fn message_json(m: &Message, rate_hz: Option<f64>) -> Value {
             sample,
             started,
             max_level,
+            faults,
         } => with_time(
             obj(json!({
                 "type": "event_end",
                 "sample": sample,
                 "started": started,
                 "max_level": level_name(max_level),
+                "faults": fault_names(faults),
+            })),
+            sample,
+            rate_hz,
+        ),
+        Message::FaultCleared {
+            sample,
+            cleared,
+            active,
+        } => with_time(
+            obj(json!({
+                "type": "fault_cleared",
+                "sample": sample,
+                "cleared": fault_names(cleared),
+                "active": fault_names(active),
             })),
             sample,
             rate_hz,
@@ -304,6 +323,12 @@ mod tests {
                 sample: 3577,
                 started: 812,
                 max_level: AlarmLevel::Stop,
+                faults: Faults::CLIPPING,
+            },
+            Message::FaultCleared {
+                sample: 4577,
+                cleared: Faults::CLIPPING.with(Faults::FROZEN),
+                active: Faults::NONE,
             },
         ]
     }
@@ -311,13 +336,13 @@ mod tests {
     #[test]
     fn stream_round_trips_to_json_lines_with_the_documented_fields() {
         let bytes = encode_stream(&messages()).unwrap();
-        assert_eq!(bytes.iter().filter(|&&b| b == 0).count(), 5);
+        assert_eq!(bytes.iter().filter(|&&b| b == 0).count(), 6);
         let mut out = Vec::new();
         let s = decode_to_json_lines(&bytes, Some(100.0), &mut out).unwrap();
         assert_eq!(
             s,
             DecodeSummary {
-                frames: 5,
+                frames: 6,
                 refused: 0,
                 trailing: 0
             }
@@ -327,7 +352,7 @@ mod tests {
             .lines()
             .map(|l| serde_json::from_str(l).unwrap())
             .collect();
-        assert_eq!(lines.len(), 5);
+        assert_eq!(lines.len(), 6);
         assert_eq!(lines[0]["type"], "event_start");
         assert_eq!(lines[0]["t_s"], 8.12);
         assert_eq!(lines[1]["level"], "caution");
@@ -340,6 +365,10 @@ mod tests {
         assert_eq!(lines[3]["faults"], json!([]));
         assert_eq!(lines[4]["max_level"], "stop");
         assert_eq!(lines[4]["started"], 812);
+        assert_eq!(lines[4]["faults"], json!(["clipping"]));
+        assert_eq!(lines[5]["type"], "fault_cleared");
+        assert_eq!(lines[5]["cleared"], json!(["clipping", "frozen"]));
+        assert_eq!(lines[5]["active"], json!([]));
     }
 
     #[test]
@@ -352,13 +381,13 @@ mod tests {
         bytes.extend_from_slice(&[3, 1, 2]);
         let (frames, trailing) = decode_frames(&bytes);
         assert_eq!(trailing, 3);
-        assert_eq!(frames.len(), 5);
+        assert_eq!(frames.len(), 6);
         assert!(matches!(frames[1], Frame::Error { .. }));
         let ok = frames
             .iter()
             .filter(|f| matches!(f, Frame::Message { .. }))
             .count();
-        assert_eq!(ok, 4);
+        assert_eq!(ok, 5);
         let j = frame_json(&frames[1], None);
         assert_eq!(j["type"], "error");
         assert!(j.get("t_s").is_none());
@@ -368,7 +397,7 @@ mod tests {
     fn fault_names_cover_every_bit() {
         assert_eq!(
             fault_names(Faults(0xFF)),
-            vec!["stuck", "clipping", "gap", "offset", "bit4", "bit5", "bit6", "bit7"]
+            vec!["stuck", "clipping", "gap", "offset", "frozen", "rate", "bit6", "bit7"]
         );
         assert!(fault_names(Faults::NONE).is_empty());
     }

@@ -5,7 +5,7 @@
 //!   deck mode:   -> bridge SDOF (f64, native dt) -> absolute deck acceleration a_d(t)
 //!   ground mode: -> a_g(t) itself (the evaluator's fixed-point bridge filter makes a_d)
 //!   -> linear resampling to the device rate (no anti-alias filter: see Record::resampled)
-//!   -> quiet tail of ±1 count (sensor noise) so the event can end
+//!   -> quiet tail of -1, 0, +1 counts (deterministic sensor noise) so the event can end
 //!   -> sensor: counts = clamp(round(a / lsb), ±full scale), full scale = floor(clip / lsb)
 //!   -> Evaluator::push per sample, queue drained after every sample, each message
 //!      COBS-framed into the byte stream a device would send
@@ -153,7 +153,7 @@ pub struct ReplayConfig {
     pub levels: Levels,
     /// Event and fault detection.
     pub detector: DetectorConfig,
-    /// Quiet tail appended after the record, s (±1 count alternating, a live sensor's noise).
+    /// Quiet tail appended after the record, s (-1, 0, +1 counts, a live sensor's noise).
     /// With an LSB at or above the trigger that noise keeps the event alive, as it would on a
     /// device so configured.
     pub tail_s: f64,
@@ -182,6 +182,7 @@ impl ReplayConfig {
                 stuck_s: 2.0,
                 offset_limit_mps2: 0.2,
                 offset_tau_s: 30.0,
+                fault_hold_s: 10.0,
             },
             tail_s: 11.0,
         }
@@ -193,6 +194,7 @@ impl ReplayConfig {
             rate_hz: self.rate_hz,
             lsb_mps2: self.sensor.lsb_mps2,
             full_scale_counts: self.sensor.full_scale_counts,
+            saturation_counts: self.sensor.full_scale_counts,
             mode: self.mode,
             bridges: [self.bridge],
             levels: self.levels,
@@ -332,6 +334,17 @@ pub fn replay_counts(
     Ok(r)
 }
 
+/// Count `i` of the quiet tail: -1, 0 or +1 from a fixed xorshift32 sequence, a live
+/// sensor's noise. Not periodic: an exact ±1 toggle is what a frozen ADC sends, and the
+/// evaluator flags it.
+pub fn tail_noise(i: usize) -> i32 {
+    let mut x = (i as u32).wrapping_mul(0x9E37_79B9) ^ 0x5BD1_E995;
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    (x % 3) as i32 - 1
+}
+
 /// Deck or ground signal at the device rate, the quiet tail, the sensor, the evaluator.
 pub fn replay_record(
     record: &Record,
@@ -348,7 +361,7 @@ pub fn replay_record(
     let mut counts: Vec<i32> = input.iter().map(|&a| cfg.sensor.counts(a)).collect();
     let tail = (cfg.tail_s * cfg.rate_hz).round().max(0.0) as usize;
     for i in 0..tail {
-        let c = if i % 2 == 0 { 1 } else { -1 };
+        let c = tail_noise(i);
         counts.push(c);
         input.push(f64::from(c) * cfg.sensor.lsb_mps2);
     }
@@ -424,14 +437,30 @@ pub fn timeline_text(r: &Replay) -> String {
                     sample,
                     started,
                     max_level,
+                    faults,
                 } => format!(
-                    "{:>9.2}  {:<12} {:<8} {:>10} {:>8}  started at {:.2} s",
+                    "{:>9.2}  {:<12} {:<8} {:>10} {:>8}  started at {:.2} s, faults {:?}",
                     t(sample),
                     "event_end",
                     decode::level_name(max_level),
                     "",
                     "",
-                    t(started)
+                    t(started),
+                    decode::fault_names(faults)
+                ),
+                Message::FaultCleared {
+                    sample,
+                    cleared,
+                    active,
+                } => format!(
+                    "{:>9.2}  {:<12} {:<8} {:>10} {:>8}  cleared {:?}, active {:?}",
+                    t(sample),
+                    "fault_clear",
+                    "",
+                    "",
+                    "",
+                    decode::fault_names(cleared),
+                    decode::fault_names(active)
                 ),
             },
             Frame::Error { offset, reason } => {
@@ -644,7 +673,7 @@ mod tests {
                     f_hz: f,
                     ln_alpha: 0.05f32.ln(),
                     beta: 0.4,
-                    n_records: 0,
+                    n_records: 2, // the fewest the table bounds accept (values invented)
                     n_censored: 0,
                     mean_si_l_m: 0.05,
                 })
@@ -664,9 +693,14 @@ mod tests {
             matches!(m.first(), Some(Message::EventStart { .. })),
             "{m:?}"
         );
+        // the event end (a fault latched in the event is released after it, with a message)
+        let end = m
+            .iter()
+            .rev()
+            .find(|x| matches!(x, Message::EventEnd { .. }));
         assert!(
             matches!(
-                m.last(),
+                end,
                 Some(Message::EventEnd {
                     max_level: AlarmLevel::Stop,
                     ..

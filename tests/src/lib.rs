@@ -28,7 +28,8 @@ pub fn shared_dir() -> Option<PathBuf> {
 
 /// The firmware configuration of the record-replay tests: bridges of 5 % damping at `freqs`,
 /// caution at p_f 0.1 and stop at 0.5, and a detector that opens an event at the first count
-/// (`lsb_mps2`), never closes it within a record and has no stuck-sensor check; the offset
+/// (`lsb_mps2`), never closes it within a record and whose stuck and frozen-sensor window (1e5 s) is longer than
+/// any record; the offset
 /// tracker accepts offsets up to `offset_limit_mps2`.
 pub fn replay_config<const B: usize>(
     rate_hz: f64,
@@ -42,6 +43,7 @@ pub fn replay_config<const B: usize>(
         rate_hz,
         lsb_mps2,
         full_scale_counts,
+        saturation_counts: full_scale_counts,
         mode,
         bridges: freqs.map(|f| BridgeSpec {
             freq_hz: f,
@@ -54,9 +56,10 @@ pub fn replay_config<const B: usize>(
         detector: DetectorConfig {
             trigger_mps2: lsb_mps2,
             quiet_s: 1e5,
-            stuck_s: 0.0,
+            stuck_s: 1e5,
             offset_limit_mps2,
             offset_tau_s: 30.0,
+            fault_hold_s: 10.0,
         },
     }
 }

@@ -64,7 +64,7 @@ fn alarm_latches_at_the_first_sample_the_f64_running_si_crosses_each_threshold()
             Mode::Ground => GROUND_FIXED_POINT_REL_BOUND,
         };
         let mut cfg = ReplayConfig::defaults(mode, f, 0.05);
-        cfg.detector.stuck_s = 0.0;
+        cfg.detector.stuck_s = 1e5; // longer than any record: no stuck or frozen check
         for r in recs {
             // scale: final f64 SI = 1.5 x stop threshold
             let unit = Record::new(r.name.clone(), r.dt, r.acc.clone());

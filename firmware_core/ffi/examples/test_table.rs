@@ -24,7 +24,7 @@ fn main() {
                 f_hz: f as f32,
                 ln_alpha: alpha.ln() as f32,
                 beta: 0.35,
-                n_records: 0,
+                n_records: 2, // the fewest the table bounds accept (values invented)
                 n_censored: 0,
                 mean_si_l_m: alpha as f32,
             })

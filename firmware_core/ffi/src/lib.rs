@@ -21,12 +21,16 @@
 //!
 //! Thread safety: an evaluator is plain data; use one from one thread (or interrupt) at a time.
 //!
-//! Queue limit (firmware_core's, not this crate's): the evaluator holds 8 messages
-//! (`firmware_core::evaluator::QUEUE_CAPACITY`); an event end queues one status per channel
-//! plus the end, so with 8 or more bridges some end-of-event statuses are dropped even when
-//! the queue is drained after every sample (measured on the Kobe record: 8 bridges 1 dropped,
-//! 16 bridges 9). `drft_dropped_messages` counts them; `drft_status` reads any channel at any
-//! time.
+//! Queue (firmware_core's): the evaluator holds 36 messages
+//! (`firmware_core::evaluator::QUEUE_CAPACITY`), enough for the most one sample can queue
+//! with 16 bridges (two alarms per channel, or a status per channel and the event end) plus
+//! one gap or clock report: drained after every call, no message is lost. A message that
+//! cannot be queued is counted by `drft_dropped_messages`; `drft_status` reads any channel at
+//! any time.
+//!
+//! Fail-safe reading of `DrftOutput`: only `level == 0 && faults == 0` is safe. Faults are
+//! latched through the end of their event and released `fault_hold_s` after it (see
+//! firmware_core's docs, "Fail-safe semantics").
 //!
 //! # Measured
 //!
@@ -42,7 +46,7 @@ use core::mem::{align_of, size_of};
 use firmware_core::alarm::{DetectorConfig, Levels};
 use firmware_core::message::{self, MAX_FRAME};
 use firmware_core::{
-    BridgeSpec, Config, Error, Evaluator, Mode, Output, Status, Table, DEFAULT_PERIODS,
+    BridgeSpec, Config, Error, Evaluator, Mode, Output, Status, Table, TableField, DEFAULT_PERIODS,
 };
 
 const N: usize = DEFAULT_PERIODS;
@@ -80,8 +84,11 @@ pub struct DrftConfig {
     pub rate_hz: f64,
     /// m/s² per sensor count.
     pub lsb_mps2: f64,
-    /// Full scale, counts (1..=2^26); |raw| >= full scale is clipping.
+    /// Full scale, counts (1..=2^26): samples are clamped to ±full scale.
     pub full_scale_counts: i32,
+    /// Saturation level of the sensor, counts (1..=full scale); |raw| >= saturation is
+    /// clipping.
+    pub saturation_counts: i32,
     /// [`DRFT_MODE_DECK`] or [`DRFT_MODE_GROUND`].
     pub mode: u8,
     /// Bridge channels used, 1..=16 (deck mode: 1).
@@ -98,12 +105,16 @@ pub struct DrftConfig {
     pub trigger_mps2: f64,
     /// Quiet time that ends an event, s.
     pub quiet_s: f64,
-    /// Unchanged-value time that flags a stuck sensor, s (0 disables).
+    /// Unchanged-value (and exact-repetition) time that flags a stuck or frozen sensor, s
+    /// (> 0, at least 16 samples).
     pub stuck_s: f64,
     /// Largest tolerated running-mean offset, m/s².
     pub offset_limit_mps2: f64,
     /// Time constant of the running mean, s.
     pub offset_tau_s: f64,
+    /// Time without any fault condition, after the end of a faulted event, before latched
+    /// faults are released, s (> 0).
+    pub fault_hold_s: f64,
 }
 
 /// What `drft_push` returns: the state after the sample.
@@ -112,8 +123,8 @@ pub struct DrftConfig {
 pub struct DrftOutput {
     /// Highest latched level of the event: 0 normal, 1 caution, 2 stop.
     pub level: u8,
-    /// Fault bits: 1 stuck, 2 clipping, 4 gap, 8 offset ([`DRFT_FAULT_INVALID`] on a null
-    /// evaluator).
+    /// Fault bits: 1 stuck, 2 clipping, 4 gap, 8 offset, 16 frozen, 32 rate
+    /// ([`DRFT_FAULT_INVALID`] on a null evaluator).
     pub faults: u8,
     /// 1 while an event runs.
     pub in_event: u8,
@@ -216,6 +227,7 @@ fn config<const B: usize>(c: &DrftConfig, mode: Mode) -> Config<B> {
         rate_hz: c.rate_hz,
         lsb_mps2: c.lsb_mps2,
         full_scale_counts: c.full_scale_counts,
+        saturation_counts: c.saturation_counts,
         mode,
         bridges,
         levels: Levels {
@@ -228,11 +240,12 @@ fn config<const B: usize>(c: &DrftConfig, mode: Mode) -> Config<B> {
             stuck_s: c.stuck_s,
             offset_limit_mps2: c.offset_limit_mps2,
             offset_tau_s: c.offset_tau_s,
+            fault_hold_s: c.fault_hold_s,
         },
     }
 }
 
-const CORE_ERRORS: [Error; 20] = [
+const CORE_ERRORS: [Error; 22] = [
     Error::PeriodOutOfRange,
     Error::DampingOutOfRange,
     Error::RateOutOfRange,
@@ -253,11 +266,18 @@ const CORE_ERRORS: [Error; 20] = [
     Error::FrequencyOutsideTable,
     Error::BufferTooSmall,
     Error::MessageDecode,
+    Error::TableBounds(TableField::Frequency),
+    Error::ThresholdOutOfRange,
 ];
 
 /// `DRFT_ERR_CORE_BASE - k` for the k-th firmware_core error (`DRFT_ERR_CORE_BASE - 99` for
-/// one added later).
+/// one added later); every `TableBounds` field has the one code of
+/// `TableBounds(Frequency)`.
 fn core_code(e: Error) -> i32 {
+    let e = match e {
+        Error::TableBounds(_) => Error::TableBounds(TableField::Frequency),
+        other => other,
+    };
     let k = CORE_ERRORS.iter().position(|&x| x == e).unwrap_or(99);
     DRFT_ERR_CORE_BASE - k as i32
 }
@@ -311,6 +331,11 @@ impl DrftEvaluator {
         output(dispatch!(&mut self.0, e => e.report_gap(missing)))
     }
 
+    /// The caller's monotonic clock reads `now_us` µs (rate check).
+    pub fn report_clock(&mut self, now_us: u64) -> DrftOutput {
+        output(dispatch!(&mut self.0, e => e.report_clock(now_us)))
+    }
+
     /// Status of channel `ch`.
     pub fn status(&self, ch: usize) -> Option<DrftStatus> {
         dispatch!(&self.0, e => e.status(ch)).map(status)
@@ -340,8 +365,9 @@ impl DrftEvaluator {
 }
 
 /// A configuration with the defaults of `generator replay`: 100 Hz, 1e-4 m/s² per count,
-/// full scale 392 266 counts (4 g), deck mode, one bridge of 2 Hz and 5 % damping, caution
-/// 0.1, stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset 0.2 m/s² over 30 s.
+/// full scale and saturation 392 266 counts (4 g), deck mode, one bridge of 2 Hz and 5 %
+/// damping, caution 0.1, stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset 0.2 m/s²
+/// over 30 s, fault hold 10 s.
 // SAFETY: `no_mangle` exports the symbol for C; the `drft_` prefix keeps it unique.
 #[no_mangle]
 #[allow(unsafe_code)]
@@ -350,6 +376,7 @@ pub extern "C" fn drft_default_config() -> DrftConfig {
         rate_hz: 100.0,
         lsb_mps2: 1e-4,
         full_scale_counts: 392_266,
+        saturation_counts: 392_266,
         mode: DRFT_MODE_DECK,
         n_bridges: 1,
         bridge_freq_hz: [2.0; DRFT_MAX_BRIDGES],
@@ -361,6 +388,7 @@ pub extern "C" fn drft_default_config() -> DrftConfig {
         stuck_s: 2.0,
         offset_limit_mps2: 0.2,
         offset_tau_s: 30.0,
+        fault_hold_s: 10.0,
     }
 }
 
@@ -513,6 +541,29 @@ pub unsafe extern "C" fn drft_report_gap(ev: *mut DrftEvaluator, missing: u32) -
     }
 }
 
+/// Reports the caller's monotonic clock, `now_us` µs, every second or so: a sample rate
+/// measured over at least one second that differs from the configured one by more than 2 %
+/// raises the rate fault (bit 32). Without these calls a wrong rate cannot be detected.
+///
+/// # Safety
+///
+/// As `drft_push`.
+// SAFETY (export): `no_mangle` for C, unique `drft_` prefix; pointer contracts below.
+#[no_mangle]
+#[allow(unsafe_code)]
+pub unsafe extern "C" fn drft_report_clock(ev: *mut DrftEvaluator, now_us: u64) -> DrftOutput {
+    // SAFETY: as in drft_push.
+    match unsafe { ev.as_mut() } {
+        Some(e) => e.report_clock(now_us),
+        None => DrftOutput {
+            level: 0,
+            faults: DRFT_FAULT_INVALID,
+            in_event: 0,
+            pending: 0,
+        },
+    }
+}
+
 /// Writes the status of `channel` to `*out`; 0 or a negative error.
 ///
 /// # Safety
@@ -630,7 +681,7 @@ pub extern "C" fn drft_error_text(code: i32) -> *const c_char {
                 b"alarm probability levels must satisfy 0 < caution <= stop < 1\0"
             }
             Some(Error::DetectorSettingOutOfRange) => {
-                b"trigger, quiet, stuck or offset setting out of range\0"
+                b"trigger, quiet, stuck, hold or offset setting out of range\0"
             }
             Some(Error::TableTruncated) => b"table truncated\0",
             Some(Error::TableLength) => b"table has trailing bytes after its CRC\0",
@@ -643,6 +694,8 @@ pub extern "C" fn drft_error_text(code: i32) -> *const c_char {
             Some(Error::FrequencyOutsideTable) => b"bridge frequency outside the table range\0",
             Some(Error::BufferTooSmall) => b"output buffer too small\0",
             Some(Error::MessageDecode) => b"message frame does not decode\0",
+            Some(Error::TableBounds(_)) => b"table field out of physical bounds\0",
+            Some(Error::ThresholdOutOfRange) => b"alarm threshold not finite or above 1000 m\0",
             _ => b"unknown firmware_core error\0",
         },
         _ => b"unknown error\0",

@@ -26,7 +26,7 @@ fn table() -> Table {
             f_hz: f,
             ln_alpha: -1.204,
             beta: 0.4,
-            n_records: 1,
+            n_records: 2, // the fewest the table bounds accept (values invented)
             n_censored: 0,
             mean_si_l_m: 0.3,
         });
@@ -39,6 +39,7 @@ fn config(trigger: f64) -> Config<1> {
         rate_hz: 100.0,
         lsb_mps2: 1e-3,
         full_scale_counts: 20_000,
+        saturation_counts: 20_000,
         mode: Mode::Deck,
         bridges: [BridgeSpec {
             freq_hz: 2.0,
@@ -54,6 +55,7 @@ fn config(trigger: f64) -> Config<1> {
             stuck_s: 2.0,
             offset_limit_mps2: 5.0,
             offset_tau_s: 30.0,
+            fault_hold_s: 10.0,
         },
     }
 }

@@ -64,6 +64,7 @@ fn config<const B: usize>(freqs: [f64; B], trigger: f64) -> Config<B> {
         rate_hz: 100.0,
         lsb_mps2: 1e-4,
         full_scale_counts: 392_266,
+        saturation_counts: 392_266,
         mode: Mode::Ground,
         bridges: freqs.map(|f| BridgeSpec {
             freq_hz: f,
@@ -79,6 +80,7 @@ fn config<const B: usize>(freqs: [f64; B], trigger: f64) -> Config<B> {
             stuck_s: 2.0,
             offset_limit_mps2: 0.2,
             offset_tau_s: 30.0,
+            fault_hold_s: 10.0,
         },
     }
 }

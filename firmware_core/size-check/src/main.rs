@@ -24,6 +24,7 @@ pub extern "C" fn Reset() -> ! {
         rate_hz: black_box(100.0),
         lsb_mps2: black_box(1e-3),
         full_scale_counts: black_box(20_000),
+        saturation_counts: black_box(20_000),
         mode: Mode::Deck,
         bridges: [BridgeSpec {
             freq_hz: black_box(2.0),
@@ -39,6 +40,7 @@ pub extern "C" fn Reset() -> ! {
             stuck_s: 2.0,
             offset_limit_mps2: 0.2,
             offset_tau_s: 30.0,
+            fault_hold_s: 10.0,
         },
     };
     let ev = Table::decode(bytes).and_then(|t| DeckEvaluator::new(&cfg, &t));

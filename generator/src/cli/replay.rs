@@ -63,7 +63,8 @@ pub struct ReplayArgs {
     /// Quiet time that ends an event (s).
     #[arg(long, default_value_t = 10.0)]
     pub quiet: f64,
-    /// Unchanged-value time that flags a stuck sensor (s, 0 disables).
+    /// Unchanged-value time that flags a stuck sensor, also the window of the frozen-ADC
+    /// check (s, > 0 and at least 16 samples).
     #[arg(long, default_value_t = 2.0)]
     pub stuck: f64,
     /// Quiet tail (±1 count) appended after the record (s); default quiet + 1 s.
@@ -116,6 +117,7 @@ pub fn run(a: ReplayArgs) -> Result<(), CliError> {
             stuck_s: a.stuck,
             offset_limit_mps2: 0.2,
             offset_tau_s: 30.0,
+            fault_hold_s: quiet,
         },
         tail_s: a.tail.unwrap_or(quiet + 1.0),
     };
