@@ -1,5 +1,7 @@
 //! Minimal image linking the whole firmware_core path: table decode, evaluator construction
-//! (coefficient design, libm), the per-sample push, p_f at crossings and COBS message encoding.
+//! (coefficient design, libm), the per-sample push, gap and clock reports, statuses, p_f at
+//! crossings and COBS message encoding. Its release build links only if no panic path is
+//! left (see the panic handler).
 //! The table bytes are zeros behind `black_box` (no values are shipped); the compiler cannot
 //! see that decoding fails, so every path stays linked.
 #![no_std]
@@ -11,6 +13,26 @@ use firmware_core::{message, BridgeSpec, Config, DeckEvaluator, Mode, Table};
 
 static TABLE_BYTES: [u8; 16] = [0; 16];
 
+// Link-time proof that the image holds no panic path: the release panic handler calls a
+// symbol that is defined nowhere. The handler is linked only if some code can panic (an
+// index, a slice, an assertion, `clamp`, an unwrap, postcard's serializer), so the release
+// build fails at link time naming `firmware_core_image_has_a_panic_path` as soon as one
+// survives. Find the call site with `arm-none-eabi-objdump -dC` after switching to the loop.
+#[cfg(not(debug_assertions))]
+extern "C" {
+    fn firmware_core_image_has_a_panic_path() -> !;
+}
+
+#[cfg(not(debug_assertions))]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    // SAFETY: never runs: the symbol is undefined, so an image that could reach this does
+    // not link.
+    unsafe { firmware_core_image_has_a_panic_path() }
+}
+
+// Debug builds keep overflow checks and assertions: a plain loop.
+#[cfg(debug_assertions)]
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     loop {}
@@ -49,6 +71,9 @@ pub extern "C" fn Reset() -> ! {
         Ok(mut ev) => loop {
             let out = ev.push(black_box(0));
             black_box(out);
+            black_box(ev.report_gap(black_box(0)));
+            black_box(ev.report_clock(black_box(0)));
+            black_box(ev.status(black_box(0)));
             while let Some(m) = ev.next_message() {
                 let n = message::encode(&m, &mut frame).ok();
                 black_box((n, &frame));
