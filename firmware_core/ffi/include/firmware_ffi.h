@@ -83,9 +83,14 @@ typedef struct DrftConfig {
    */
   double lsb_mps2;
   /**
-   * Full scale, counts (1..=2^26); |raw| >= full scale is clipping.
+   * Full scale, counts (1..=2^26): samples are clamped to ±full scale.
    */
   int32_t full_scale_counts;
+  /**
+   * Saturation level of the sensor, counts (1..=full scale); |raw| >= saturation is
+   * clipping.
+   */
+  int32_t saturation_counts;
   /**
    * [`DRFT_MODE_DECK`] or [`DRFT_MODE_GROUND`].
    */
@@ -119,7 +124,8 @@ typedef struct DrftConfig {
    */
   double quiet_s;
   /**
-   * Unchanged-value time that flags a stuck sensor, s (0 disables).
+   * Unchanged-value (and exact-repetition) time that flags a stuck or frozen sensor, s
+   * (> 0, at least 16 samples).
    */
   double stuck_s;
   /**
@@ -130,6 +136,11 @@ typedef struct DrftConfig {
    * Time constant of the running mean, s.
    */
   double offset_tau_s;
+  /**
+   * Time without any fault condition, after the end of a faulted event, before latched
+   * faults are released, s (> 0).
+   */
+  double fault_hold_s;
 } DrftConfig;
 
 /**
@@ -141,8 +152,8 @@ typedef struct DrftOutput {
    */
   uint8_t level;
   /**
-   * Fault bits: 1 stuck, 2 clipping, 4 gap, 8 offset ([`DRFT_FAULT_INVALID`] on a null
-   * evaluator).
+   * Fault bits: 1 stuck, 2 clipping, 4 gap, 8 offset, 16 frozen, 32 rate
+   * ([`DRFT_FAULT_INVALID`] on a null evaluator).
    */
   uint8_t faults;
   /**
@@ -207,8 +218,9 @@ extern "C" {
 
 /**
  * A configuration with the defaults of `generator replay`: 100 Hz, 1e-4 m/s² per count,
- * full scale 392 266 counts (4 g), deck mode, one bridge of 2 Hz and 5 % damping, caution
- * 0.1, stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset 0.2 m/s² over 30 s.
+ * full scale and saturation 392 266 counts (4 g), deck mode, one bridge of 2 Hz and 5 %
+ * damping, caution 0.1, stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset 0.2 m/s²
+ * over 30 s, fault hold 10 s.
  */
 struct DrftConfig drft_default_config(void);
 
@@ -278,6 +290,17 @@ struct DrftOutput drft_push(struct DrftEvaluator *ev, int32_t raw);
  * As `drft_push`.
  */
 struct DrftOutput drft_report_gap(struct DrftEvaluator *ev, uint32_t missing);
+
+/**
+ * Reports the caller's monotonic clock, `now_us` µs, every second or so: a sample rate
+ * measured over at least one second that differs from the configured one by more than 2 %
+ * raises the rate fault (bit 32). Without these calls a wrong rate cannot be detected.
+ *
+ * # Safety
+ *
+ * As `drft_push`.
+ */
+struct DrftOutput drft_report_clock(struct DrftEvaluator *ev, uint64_t now_us);
 
 /**
  * Writes the status of `channel` to `*out`; 0 or a negative error.
