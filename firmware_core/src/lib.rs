@@ -22,8 +22,58 @@
 //! |---|---|---|
 //! | instructions/sample, x86-64 host (callgrind `Ir`) | 1 452 (1 276 outside events; worst case, a ramp growing every maximum every sample, 2 089; ground mode with 2 bridges 2 903) | `bash firmware_core/bench/callgrind.sh` |
 //! | executed instructions/sample, Cortex-M4F under QEMU `-icount` (not cycles) | 1 375 (1 110 outside events; ramp worst case 2 231) | `cd firmware_core/m4-count && cargo run --release` |
-//! | `size_of::<Evaluator<33, 1>>()` | 2 448 B host, 2 440 B thumbv7em (1 488 B shared bank design, 576 B per channel of which 424 B oscillator states and maxima, 8 × 32 B message queue); +576 B per extra bridge channel | printed by both commands above |
-//! | flash of a minimal Cortex-M4F image linking decode + evaluator + messages | 29 532 B text, 0 data, 0 bss (opt-level "s", LTO); reset-handler stack frame 10 KiB (table decode and construction temporaries) | `cd firmware_core/size-check && cargo build --release && arm-none-eabi-size target/thumbv7em-none-eabihf/release/size-check` |
+//! | `size_of::<Evaluator<33, 1>>()` | 3 456 B host (1 488 B shared bank design, 576 B per channel of which 424 B oscillator states and maxima, 36 × 32 B message queue, event and fault detector 144 B); +576 B per extra bridge channel | printed by both commands above |
+//! | flash of a minimal Cortex-M4F image linking decode + evaluator + messages + gap/clock reports | 31 060 B text, 0 data, 0 bss (opt-level "s", LTO), no panic path (the release build does not link if one is left); reset-handler stack frame 10 KiB (table decode and construction temporaries) | `cd firmware_core/size-check && cargo build --release && arm-none-eabi-size target/thumbv7em-none-eabihf/release/size-check` |
+//!
+//! # Fail-safe semantics
+//!
+//! **States.** The unit is in one of four states ([`UnitState`], from [`Output::state`]):
+//!
+//! | state | meaning | safe? |
+//! |---|---|---|
+//! | `Normal` | no p_f level latched, no fault | yes, the only safe state |
+//! | `Caution` | p_f reached the caution level in this event (or clipping/a gap raised it) | no |
+//! | `Stop` | p_f reached the stop level (or clipping above the caution threshold) | no |
+//! | `Fault` | a fault flag is set: the evaluation is unknown, at least as severe as the level beside it | no |
+//!
+//! A receiver may treat the unit as safe only when the last [`Output`] reads `level` normal
+//! and `faults` empty ([`Output::is_safe`]); from the message stream: no event running with a
+//! level above normal, and no fault raised since the last [`Message::FaultCleared`] whose
+//! `active` set is empty. A gap in the message stream ([`Evaluator::dropped_messages`] > 0 or
+//! a missing frame) is itself a reason not to treat the unit as safe.
+//!
+//! **Latching.** A fault never clears inside an event. It stays set through the event's end,
+//! is carried by every channel's end-of-event [`Message::Status`] and by
+//! [`Message::EventEnd`] (`faults`), and all flags are released together, with one
+//! [`Message::FaultCleared`], only when the end message has left the queue and no fault
+//! condition has been seen for `fault_hold_s` after the end. Until then the level of the
+//! faulted event is held too: a clipped stop reads `Fault` with level `Stop`.
+//!
+//! **Clipping raises the level.** At a clipped sample (or a gap) during an event every channel
+//! goes to stop if its SI already reached the caution threshold, else to at least caution (the
+//! argument is in [`evaluator`]: once clipped the SI is a lower bound, and the unmeasured part
+//! is the strongest motion).
+//!
+//! **What each fault means to a receiver, and its limits:**
+//!
+//! | fault | meaning | limits of the check |
+//! |---|---|---|
+//! | `STUCK` (1) | the counts did not change for `stuck_s` | a sensor whose noise is below one LSB reads stuck; a stuck value that still toggles one LSB at random is not caught |
+//! | `CLIPPING` (2) | a count reached the sensor's saturation level: SI is a lower bound | the saturation level must be configured (`saturation_counts`); a sensor that saturates softly (compresses before clipping) is not seen |
+//! | `GAP` (4) | the caller reported missing samples: the oscillators missed them, SI is a lower bound | only gaps the caller detects and reports exist for the evaluator |
+//! | `OFFSET` (8) | the running mean exceeds `offset_limit_mps2`: SI is biased by about 0.5 s² per m/s² | an offset at start is flagged in about 1 s; a step later takes `τ ln(Δ/(Δ-limit))` (45 s for 0.3 m/s² against 0.2 m/s² at τ = 30 s) |
+//! | `FROZEN` (16) | the counts repeat exactly with a period of 2..=8 samples for `stuck_s` (frozen or looping ADC) | loops longer than 8 samples, or a failure that outputs noise-like values, are not detected |
+//! | `RATE` (32) | the caller's clock ([`Evaluator::report_clock`]) measured a rate more than 2 % from the configured one: periods and SI are wrong | without clock reports a wrong rate cannot be seen: counts carry no time (a 100 Hz stream into a 200 Hz evaluator reads SI 61 % low) |
+//!
+//! Configuration refuses `stuck_s` below 16 samples (0 would disable the stuck and frozen
+//! checks), a zero `fault_hold_s` or `quiet_s`, a saturation level above the full scale, and
+//! alarm thresholds above [`evaluator::MAX_THRESHOLD_M`]. Tables that pass their CRC are also
+//! checked against physical bounds ([`table::Table::check_bounds`]).
+//!
+//! **Messages.** Every message that cannot be queued is counted
+//! ([`Evaluator::dropped_messages`]); the queue holds the most one sample can produce with
+//! [`evaluator::MAX_BRIDGES`] = 16 channels plus one report
+//! ([`evaluator::QUEUE_CAPACITY`] = 36), so a caller that drains after every call loses none.
 #![no_std]
 #![forbid(unsafe_code)]
 #![cfg_attr(

@@ -195,3 +195,80 @@ fn sensor_range_and_resolution_faults_show_in_the_replay() {
     let text = replay::timeline_text(&rep);
     assert!(text.contains("fault") && text.contains("stuck"), "{text}");
 }
+
+/// The reported case: Kobe NIS000 scaled to PGA 10 m/s², 2.9 Hz bridge, deck mode, sensor
+/// 1e-3 m/s² per count, 30 s quiet tail (`generator replay RSN1111_KOBE_NIS000.AT2 --pga 10
+/// --bridge-freq 2.9 [--clip 5] --counts-scale 0.001 --tail 30`). With the 4 g sensor range it
+/// reaches STOP; with a 5 m/s² range it clips and its measured SI stays low, and it must never
+/// end "normal, no faults": the level rises at the clip, the end messages carry the clipping
+/// fault, and the unit is not safe from the first clip until one fault hold after the end.
+#[test]
+fn clipped_kobe_at_10_mps2_never_ends_safe() {
+    let Some(recs) = all_records() else { return };
+    let (t, _) = table();
+    let Some(r) = recs.iter().find(|r| r.name.contains("RSN1111_KOBE_NIS000")) else {
+        panic!("RSN1111_KOBE_NIS000 not among the shared records");
+    };
+    let rec = Record::new(r.name.clone(), r.dt, r.acc.clone()).scaled_to_pga(10.0);
+    let run = |clip: f64| {
+        let mut cfg = ReplayConfig::defaults(Mode::Deck, 2.9, 0.05);
+        cfg.sensor = replay::Sensor::new(1e-3, clip).unwrap();
+        cfg.tail_s = 30.0;
+        let rep = replay::replay_record(&rec, &cfg, &t).unwrap();
+        let msgs = replay::messages(&rep);
+        (cfg, rep, msgs)
+    };
+    let (_, _, unclipped) = run(39.2266);
+    assert!(
+        unclipped.iter().any(|m| matches!(
+            m,
+            Message::Alarm {
+                level: AlarmLevel::Stop,
+                ..
+            }
+        )),
+        "the unclipped motion reaches STOP"
+    );
+    let (cfg, rep, msgs) = run(5.0);
+    assert_eq!(rep.dropped, 0);
+    let first_clip = rep
+        .faults
+        .iter()
+        .position(|f| f.contains(Faults::CLIPPING))
+        .expect("a 5 m/s² range clips a 10 m/s² motion");
+    let (end, max_level, faults) = msgs
+        .iter()
+        .find_map(|m| match *m {
+            Message::EventEnd {
+                sample,
+                max_level,
+                faults,
+                ..
+            } => Some((sample as usize, max_level, faults)),
+            _ => None,
+        })
+        .expect("the event ends in the tail");
+    assert!(faults.contains(Faults::CLIPPING), "{faults:?}");
+    assert!(max_level >= AlarmLevel::Caution, "{max_level:?}");
+    for m in &msgs {
+        if let Message::Status(s) = m {
+            assert!(s.faults.contains(Faults::CLIPPING) && s.level >= AlarmLevel::Caution);
+        }
+    }
+    let safe = |i: usize| rep.level[i] == AlarmLevel::Normal && rep.faults[i].is_empty();
+    let hold = (cfg.detector.fault_hold_s * cfg.rate_hz) as usize;
+    let last = rep.level.len() - 1;
+    for i in first_clip..=(end + hold - 1).min(last) {
+        assert!(
+            !safe(i),
+            "safe at sample {i} (clip {first_clip}, end {end})"
+        );
+    }
+    // released only with a message, at least one hold after the end
+    if let Some(i) = (first_clip..=last).find(|&i| safe(i)) {
+        assert!(i >= end + hold - 1);
+        assert!(msgs
+            .iter()
+            .any(|m| matches!(m, Message::FaultCleared { sample, .. } if *sample as usize == i)));
+    }
+}

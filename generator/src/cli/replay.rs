@@ -67,7 +67,7 @@ pub struct ReplayArgs {
     /// check (s, > 0 and at least 16 samples).
     #[arg(long, default_value_t = 2.0)]
     pub stuck: f64,
-    /// Quiet tail (±1 count) appended after the record (s); default quiet + 1 s.
+    /// Quiet tail (noise of -1, 0, +1 counts) appended after the record (s); default quiet + 1 s.
     #[arg(long)]
     pub tail: Option<f64>,
     /// Print the timeline as JSON lines (as `generator decode` does) instead of a table.
