@@ -34,16 +34,16 @@
 //! * [`Faults::GAP`]: the caller reported missing samples.
 //! * [`Faults::OFFSET`]: `|offset| > offset limit`, with `offset` the running mean
 //!   `m += (raw·2^8 - m) >> k` (Q8 counts in `i64`, time constant `2^k` samples ≈ `offset_tau_s`).
-//!   The mean of this check starts fast: at the n-th sample since start the shift is
-//!   `min(k, max(k1, floor(log2 n)))`, `2^k1` ≈ one second of samples (a near cumulative
-//!   mean after the first second), so an offset present at start is flagged within about a
-//!   second (0.3 m/s² against 0.2 m/s²: 1.1 s instead of 45 s); a unit started during strong
-//!   shaking may read a false offset until the mean settles (a fault, the safe side). The event trigger's
-//!   baseline is the same mean started from 0, so an offset at start opens an event rather
-//!   than hiding the first strong samples. A step of `Δ` that appears later is flagged after
-//!   `τ ln(Δ / (Δ - limit))` (33 s for 0.3 m/s² against a 0.2 m/s² limit with τ = 30 s; the
-//!   power-of-two rounding of τ makes it up to 1.41 τ): a shorter τ would let the long-period
-//!   part of strong motion pull the mean and raise false offsets.
+//!   An offset of `Δ` (present at start or appearing later) is flagged after
+//!   `τ ln(Δ / (Δ - limit))`, a few per cent more from the truncated Q8 increments: 45 s for
+//!   0.3 m/s² against a 0.2 m/s² limit with τ = 30 s (rounded to 2^12 samples = 41 s at
+//!   100 Hz). It is not made faster: a mean started fast (cumulative over the first samples,
+//!   then growing to τ) flags a start-up offset within a second, but it also read a false
+//!   offset 5 s into Kobe NIS000 scaled to 10 m/s² (the long-period deck motion pulls a short
+//!   mean past 0.2 m/s²), and an offset cannot be told from long-period motion in less than a
+//!   few of its periods. Meanwhile an offset at start opens an event (the mean starts at 0),
+//!   so the unit tracks SI rather than idling. A shorter `offset_tau_s` is the setting that
+//!   trades false offsets in long-period motion for a faster flag.
 //! * [`Faults::RATE`]: the caller's clock says the samples arrive at a rate other than the
 //!   configured one ([`crate::Evaluator::report_clock`]). Without a clock the stream of counts
 //!   carries no time, and a rate mismatch cannot be detected: a 100 Hz stream into an
@@ -235,15 +235,12 @@ pub struct Detector {
     hold: u32,
     offset_limit_q8: i64,
     offset_shift: u32,
-    fast_min_shift: u32,
     in_event: bool,
     quiet_run: u32,
     hist: [i32; LOOP_PERIODS],
     pos: usize,
     runs: [u32; LOOP_PERIODS],
-    seen: u32,
     mean_q8: i64,
-    fast_q8: i64,
     rate_bad: bool,
     clean_run: u32,
     faults: Faults,
@@ -281,8 +278,6 @@ impl Detector {
             return Err(bad);
         }
         let shift = log2_round(tau);
-        // the fast start never averages over less than about 1 s
-        let fast_min_shift = log2_round(rate_hz).min(shift);
         Ok(Self {
             saturation: saturation.unsigned_abs(),
             trigger: trig as i64,
@@ -291,15 +286,12 @@ impl Detector {
             hold,
             offset_limit_q8: lim as i64,
             offset_shift: shift,
-            fast_min_shift,
             in_event: false,
             quiet_run: 0,
             hist: [0; LOOP_PERIODS],
             pos: 0,
             runs: [0; LOOP_PERIODS],
-            seen: 0,
             mean_q8: 0,
-            fast_q8: 0,
             rate_bad: false,
             clean_run: 0,
             faults: Faults::NONE,
@@ -316,9 +308,9 @@ impl Detector {
         self.faults
     }
 
-    /// Running mean (offset estimate of the offset check), counts.
+    /// Running mean (offset estimate), counts.
     pub fn offset_counts(&self) -> f64 {
-        self.fast_q8 as f64 / f64::from(1u32 << OFFSET_FRAC)
+        self.mean_q8 as f64 / f64::from(1u32 << OFFSET_FRAC)
     }
 
     fn raise(&mut self, f: Faults) -> Faults {
@@ -367,18 +359,12 @@ impl Detector {
         if clipped {
             cond = cond.with(Faults::CLIPPING);
         }
-        // offset: m += (raw·2^8 - m) >> k (the event baseline, from 0) and the same mean
-        // started fast, shift min(k, floor(log2 n)) at the n-th sample (the offset check)
+        // offset: m += (raw·2^8 - m) >> k
         let x = i64::from(raw) << OFFSET_FRAC;
         self.mean_q8 = self
             .mean_q8
             .wrapping_add(x.wrapping_sub(self.mean_q8) >> self.offset_shift);
-        self.seen = self.seen.saturating_add(1);
-        let s = (31u32.wrapping_sub(self.seen.leading_zeros()))
-            .max(self.fast_min_shift)
-            .min(self.offset_shift);
-        self.fast_q8 = self.fast_q8.wrapping_add(x.wrapping_sub(self.fast_q8) >> s);
-        if self.fast_q8.unsigned_abs() > self.offset_limit_q8.unsigned_abs() {
+        if self.mean_q8.unsigned_abs() > self.offset_limit_q8.unsigned_abs() {
             cond = cond.with(Faults::OFFSET);
         }
         if self.rate_bad {
@@ -619,38 +605,26 @@ mod tests {
         assert!((d.offset_counts() - 301.0).abs() < 2.0);
     }
 
-    /// An offset present from the start, with a 30 s time constant: flagged within 2 s (the
-    /// plain running mean took 1.1 τ, τ rounded up to 41 s: 45 s).
+    /// The documented limit: an offset of 0.3 m/s² against 0.2 m/s² with τ = 30 s (2^12
+    /// samples at 100 Hz) is flagged after τ ln 3, up to 10 % more, at start or later.
     #[test]
-    fn offset_at_start_is_flagged_at_once() {
+    fn offset_takes_tau_ln_3_against_a_two_thirds_limit() {
         let mut c = cfg();
         c.offset_tau_s = 30.0;
-        let mut d = Detector::new(&c, 0.001, 20_000, 100.0).unwrap();
         let mut n = Noise(77);
-        let mut at = None;
-        for i in 0..6000 {
-            if d.push(300 + 5 * n.next(), true)
-                .raised
-                .contains(Faults::OFFSET)
-                && at.is_none()
-            {
-                at = Some(i);
-            }
-        }
-        assert!(at.is_some_and(|a| a < 200), "{at:?}");
-        // a step later on takes tau ln(0.3 / 0.1) = 1.1 tau (tau rounded to 2^12 samples),
-        // a few per cent more from the truncated Q8 increments
-        let mut d = Detector::new(&c, 0.001, 20_000, 100.0).unwrap();
-        let mut at = None;
-        for i in 0..20_000 {
-            let v = if i < 6000 { 0 } else { 300 } + 5 * n.next();
-            if d.push(v, true).raised.contains(Faults::OFFSET) && at.is_none() {
-                at = Some(i - 6000);
-            }
-        }
-        let t = f64::from(at.unwrap()) / 100.0;
         let tau = 4096.0 / 100.0;
-        assert!(t >= tau * 3f64.ln() && t <= 1.1 * tau * 3f64.ln(), "{t} s");
+        for onset in [0usize, 6000] {
+            let mut d = Detector::new(&c, 0.001, 20_000, 100.0).unwrap();
+            let mut at = None;
+            for i in 0..20_000 {
+                let v = if i < onset { 0 } else { 300 } + 5 * n.next();
+                if d.push(v, true).raised.contains(Faults::OFFSET) && at.is_none() {
+                    at = Some(i - onset);
+                }
+            }
+            let t = at.unwrap() as f64 / 100.0;
+            assert!(t >= tau * 3f64.ln() && t <= 1.1 * tau * 3f64.ln(), "{t} s");
+        }
     }
 
     #[test]

@@ -22,8 +22,8 @@
 //! |---|---|---|
 //! | instructions/sample, x86-64 host (callgrind `Ir`) | 1 452 (1 276 outside events; worst case, a ramp growing every maximum every sample, 2 089; ground mode with 2 bridges 2 903) | `bash firmware_core/bench/callgrind.sh` |
 //! | executed instructions/sample, Cortex-M4F under QEMU `-icount` (not cycles) | 1 375 (1 110 outside events; ramp worst case 2 231) | `cd firmware_core/m4-count && cargo run --release` |
-//! | `size_of::<Evaluator<33, 1>>()` | 3 456 B host (1 488 B shared bank design, 576 B per channel of which 424 B oscillator states and maxima, 36 × 32 B message queue, event and fault detector 144 B); +576 B per extra bridge channel | printed by both commands above |
-//! | flash of a minimal Cortex-M4F image linking decode + evaluator + messages + gap/clock reports | 31 060 B text, 0 data, 0 bss (opt-level "s", LTO), no panic path (the release build does not link if one is left); reset-handler stack frame 10 KiB (table decode and construction temporaries) | `cd firmware_core/size-check && cargo build --release && arm-none-eabi-size target/thumbv7em-none-eabihf/release/size-check` |
+//! | `size_of::<Evaluator<33, 1>>()` | 3 440 B host (1 488 B shared bank design, 576 B per channel of which 424 B oscillator states and maxima, 36 × 32 B message queue, event and fault detector 128 B); +576 B per extra bridge channel | printed by both commands above |
+//! | flash of a minimal Cortex-M4F image linking decode + evaluator + messages + gap/clock reports | 30 876 B text, 0 data, 0 bss (opt-level "s", LTO), no panic path (the release build does not link if one is left); reset-handler stack frame 10 KiB (table decode and construction temporaries) | `cd firmware_core/size-check && cargo build --release && arm-none-eabi-size target/thumbv7em-none-eabihf/release/size-check` |
 //!
 //! # Fail-safe semantics
 //!
@@ -61,7 +61,7 @@
 //! | `STUCK` (1) | the counts did not change for `stuck_s` | a sensor whose noise is below one LSB reads stuck; a stuck value that still toggles one LSB at random is not caught |
 //! | `CLIPPING` (2) | a count reached the sensor's saturation level: SI is a lower bound | the saturation level must be configured (`saturation_counts`); a sensor that saturates softly (compresses before clipping) is not seen |
 //! | `GAP` (4) | the caller reported missing samples: the oscillators missed them, SI is a lower bound | only gaps the caller detects and reports exist for the evaluator |
-//! | `OFFSET` (8) | the running mean exceeds `offset_limit_mps2`: SI is biased by about 0.5 s² per m/s² | an offset at start is flagged in about 1 s; a step later takes `τ ln(Δ/(Δ-limit))` (45 s for 0.3 m/s² against 0.2 m/s² at τ = 30 s) |
+//! | `OFFSET` (8) | the running mean exceeds `offset_limit_mps2`: SI is biased by about 0.5 s² per m/s² | an offset `Δ` is flagged after `τ ln(Δ/(Δ-limit))`, at start too (45 s for 0.3 m/s² against 0.2 m/s² at τ = 30 s); a shorter τ flags sooner but reads long-period strong motion as offset |
 //! | `FROZEN` (16) | the counts repeat exactly with a period of 2..=8 samples for `stuck_s` (frozen or looping ADC) | loops longer than 8 samples, or a failure that outputs noise-like values, are not detected |
 //! | `RATE` (32) | the caller's clock ([`Evaluator::report_clock`]) measured a rate more than 2 % from the configured one: periods and SI are wrong | without clock reports a wrong rate cannot be seen: counts carry no time (a 100 Hz stream into a 200 Hz evaluator reads SI 61 % low) |
 //!

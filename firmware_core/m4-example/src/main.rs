@@ -134,11 +134,23 @@ fn print_message(m: &Message) {
             sample,
             started,
             max_level,
+            faults,
         } => hprintln!(
-            "msg event_end sample={} started={} max_level={}",
+            "msg event_end sample={} started={} max_level={} faults={}",
             sample,
             started,
-            level(max_level)
+            level(max_level),
+            faults.0
+        ),
+        Message::FaultCleared {
+            sample,
+            cleared,
+            active,
+        } => hprintln!(
+            "msg fault_cleared sample={} cleared={} active={}",
+            sample,
+            cleared.0,
+            active.0
         ),
     }
 }
