@@ -64,6 +64,7 @@ fn config<const B: usize>(freqs: [f64; B], trigger: f64) -> Config<B> {
         rate_hz: 100.0,
         lsb_mps2: 1e-4,
         full_scale_counts: 392_266,
+        saturation_counts: 392_266,
         mode: Mode::Ground,
         bridges: freqs.map(|f| BridgeSpec {
             freq_hz: f,
@@ -79,6 +80,7 @@ fn config<const B: usize>(freqs: [f64; B], trigger: f64) -> Config<B> {
             stuck_s: 2.0,
             offset_limit_mps2: 0.2,
             offset_tau_s: 30.0,
+            fault_hold_s: 10.0,
         },
     }
 }
@@ -132,11 +134,23 @@ fn print_message(m: &Message) {
             sample,
             started,
             max_level,
+            faults,
         } => hprintln!(
-            "msg event_end sample={} started={} max_level={}",
+            "msg event_end sample={} started={} max_level={} faults={}",
             sample,
             started,
-            level(max_level)
+            level(max_level),
+            faults.0
+        ),
+        Message::FaultCleared {
+            sample,
+            cleared,
+            active,
+        } => hprintln!(
+            "msg fault_cleared sample={} cleared={} active={}",
+            sample,
+            cleared.0,
+            active.0
         ),
     }
 }
