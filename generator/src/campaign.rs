@@ -58,6 +58,23 @@ impl PairResult {
             .unwrap_or(0.0);
         self.unit_ims.map(|v| v * s)
     }
+
+    /// Checks a result read back from a checkpoint or a shard: the 16 unit IMs finite and
+    /// non-negative, and the IDA consistent with the settings ([`IdaResult::check`]).
+    pub fn check(&self, ida: &IdaSettings, criterion: f64) -> Result<(), String> {
+        if let Some((j, v)) = self
+            .unit_ims
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !(v.is_finite() && **v >= 0.0))
+        {
+            return Err(format!(
+                "unit IM {} = {v} is not finite and >= 0",
+                IM_NAMES[j]
+            ));
+        }
+        self.ida.check(ida, criterion)
+    }
 }
 
 /// The physics behind a pair.
@@ -290,16 +307,23 @@ pub fn cv_ranking(cv: &[f64; 16]) -> Vec<(usize, f64)> {
     v
 }
 
-/// Open the checkpoint of a shard in `dir` (created if needed).
+/// Open the checkpoint of a shard in `dir` (created if needed); every finished pair read back
+/// is checked against the IDA settings and the wheel-lift criterion ([`PairResult::check`]).
 pub fn open_checkpoint(
     dir: &Path,
     settings_hash: &str,
+    ida: &IdaSettings,
+    criterion: f64,
 ) -> Result<Checkpoint<PairKey, PairResult>, CheckpointError> {
     std::fs::create_dir_all(dir).map_err(|source| CheckpointError::Io {
         path: dir.to_path_buf(),
         source,
     })?;
-    Checkpoint::open(&dir.join("checkpoint.jsonl"), settings_hash)
+    Checkpoint::open(
+        &dir.join("checkpoint.jsonl"),
+        settings_hash,
+        &|_, p: &PairResult| p.check(ida, criterion),
+    )
 }
 
 #[cfg(test)]
@@ -337,11 +361,11 @@ mod tests {
             .num_threads(threads)
             .build()
             .unwrap();
-        let ck = open_checkpoint(dir, "toy").unwrap();
         let ida = IdaSettings {
             search: Search::Linear,
             ..Default::default()
         };
+        let ck = open_checkpoint(dir, "toy", &ida, 0.028).unwrap();
         pool.install(|| run_pairs(&Toy, &ida, &pairs, ck, |_| {}))
             .unwrap()
     }
@@ -375,15 +399,15 @@ mod tests {
         // an interrupted run: only part of the pairs, then resume in the same folder
         let d = fresh("resume");
         let pairs = all_pairs(9, 4);
-        let ck = open_checkpoint(&d, "toy").unwrap();
         let ida = IdaSettings {
             search: Search::Linear,
             ..Default::default()
         };
+        let ck = open_checkpoint(&d, "toy", &ida, 0.028).unwrap();
         let partial = run_pairs(&Toy, &ida, &pairs[..10], ck, |_| {}).unwrap();
         assert_eq!(partial.len(), 10);
         let counter = std::sync::atomic::AtomicUsize::new(0);
-        let ck = open_checkpoint(&d, "toy").unwrap();
+        let ck = open_checkpoint(&d, "toy", &ida, 0.028).unwrap();
         let resumed = run_pairs(&Toy, &ida, &pairs, ck, |_| {
             counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         })

@@ -219,7 +219,7 @@ impl RecordInput {
         )
     }
     fn pga(&self) -> Result<Option<f64>, ConfigError> {
-        self.pga.map(|p| config::positive("--pga", p)).transpose()
+        self.pga.map(|p| config::pga("--pga", p)).transpose()
     }
 }
 
@@ -247,7 +247,7 @@ impl RecordArgs {
     fn bridge(&self) -> Result<Option<Sdof>, ConfigError> {
         let zeta = config::damping("--bridge-zeta", self.bridge_zeta)?;
         self.bridge_freq
-            .map(|f| config::positive("--bridge-freq", f).map(|f| Sdof::from_frequency(f, zeta)))
+            .map(|f| config::bridge_freq("--bridge-freq", f).map(|f| Sdof::from_frequency(f, zeta)))
             .transpose()
     }
 }

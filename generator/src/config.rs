@@ -10,7 +10,7 @@ use crate::records::{self, synthetic, Record, RecordError, Unit};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// A value that must be positive and finite.
-    #[error("`{name}` = {value} must be positive and finite")]
+    #[error("`{name}` = {} must be positive and finite", num(*.value))]
     NotPositive {
         /// Option name.
         name: &'static str,
@@ -58,9 +58,33 @@ pub enum ConfigError {
         /// Step (s).
         step: f64,
     },
+    /// A value outside the range the option accepts.
+    #[error("`{name}` = {} is outside {} ..= {} {unit}", num(*.value), num(*.lo), num(*.hi))]
+    OutOfRange {
+        /// Option name.
+        name: &'static str,
+        /// Value given.
+        value: f64,
+        /// Smallest accepted value.
+        lo: f64,
+        /// Largest accepted value.
+        hi: f64,
+        /// Unit of the bounds.
+        unit: &'static str,
+    },
     /// Neither a pier height nor a target frequency.
     #[error("give pier heights (`--height`) or a target frequency (`--freq`)")]
     BridgeNothingToDo,
+}
+
+/// A number as a person reads it in a message: plain decimals for moderate magnitudes,
+/// exponent notation otherwise (1e308, not 309 digits).
+pub fn num(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// Checks a positive finite value.
@@ -70,6 +94,49 @@ pub fn positive(name: &'static str, value: f64) -> Result<f64, ConfigError> {
     } else {
         Err(ConfigError::NotPositive { name, value })
     }
+}
+
+/// Largest target PGA of `--pga` (m/s²): the readers' bound on any ground acceleration
+/// (100 g, [`records::MAX_ABS_ACC_MPS2`]); beyond it the scaled record and the deck response
+/// leave the range a ground motion can have (and, near the f64 range, overflow).
+pub const MAX_PGA_MPS2: f64 = records::MAX_ABS_ACC_MPS2;
+
+/// Largest bridge SDOF frequency accepted (Hz). The lateral frequencies of railway pier-girder
+/// systems lie between about 0.5 and 5 Hz (the campaign's range); 100 Hz is far above any, and
+/// bounds omega^2 = (2 pi f)^2 so that the deck response stays finite.
+pub const MAX_BRIDGE_FREQ_HZ: f64 = 100.0;
+
+/// Checks a finite value in `lo ..= hi` (`unit` names the unit in the message; NaN fails).
+pub fn in_range(
+    name: &'static str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    unit: &'static str,
+) -> Result<f64, ConfigError> {
+    if value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(ConfigError::OutOfRange {
+            name,
+            value,
+            lo,
+            hi,
+            unit,
+        })
+    }
+}
+
+/// Checks a positive PGA of at most [`MAX_PGA_MPS2`].
+pub fn pga(name: &'static str, value: f64) -> Result<f64, ConfigError> {
+    positive(name, value)?;
+    in_range(name, value, 0.0, MAX_PGA_MPS2, "m/s2")
+}
+
+/// Checks a positive bridge frequency of at most [`MAX_BRIDGE_FREQ_HZ`].
+pub fn bridge_freq(name: &'static str, value: f64) -> Result<f64, ConfigError> {
+    positive(name, value)?;
+    in_range(name, value, 0.0, MAX_BRIDGE_FREQ_HZ, "Hz")
 }
 
 /// Checks a damping ratio in [0, 1).
@@ -133,7 +200,8 @@ impl RecordSource {
                 if unit.is_none() {
                     return Err(ConfigError::DtWithoutUnit);
                 }
-                Some(positive("--dt", d)?)
+                positive("--dt", d)?;
+                Some(in_range("--dt", d, 0.0, records::MAX_DT_S, "s")?)
             }
             None => None,
         };

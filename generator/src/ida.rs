@@ -109,6 +109,112 @@ impl IdaResult {
     pub fn censored(&self) -> bool {
         self.critical_pga.is_none()
     }
+
+    /// Checks that a result read back (from a checkpoint or a shard) is one that [`run_ida`]
+    /// with settings `s` and wheel-lift criterion `criterion` (m) can have produced: every run
+    /// at a positive PGA, sorted, its `derailed` flag that of its lift and divergence; the
+    /// critical PGA a derailing run, on the grid `start + k step` (or, refined, within one step
+    /// above the last safe grid value), at most the cap; the last safe PGA a safe run below it
+    /// (the cap itself when censored); the flags those of the runs. Returns what is wrong.
+    pub fn check(&self, s: &IdaSettings, criterion: f64) -> Result<(), String> {
+        let grid = |k: i64| s.start + k as f64 * s.step;
+        let on_grid = |p: f64| grid(((p - s.start) / s.step).round() as i64) == p;
+        let k_max = ((s.cap - s.start) / s.step + 1e-9).floor() as i64;
+        let cap = grid(k_max);
+        let run_at = |p: f64| self.points.iter().find(|q| q.pga == p).map(|q| q.run);
+        if self.points.is_empty() {
+            return Err("no runs".into());
+        }
+        for (i, p) in self.points.iter().enumerate() {
+            if !(p.pga > 0.0 && p.pga <= cap && p.pga.is_finite()) {
+                return Err(format!("run at PGA {} outside 0 ..= cap {cap}", p.pga));
+            }
+            if i > 0 && self.points[i - 1].pga >= p.pga {
+                return Err(format!("runs not in increasing PGA order at {}", p.pga));
+            }
+            if p.run.max_lift.is_nan() || p.run.max_lift < 0.0 {
+                return Err(format!(
+                    "run at PGA {}: wheel lift {}",
+                    p.pga, p.run.max_lift
+                ));
+            }
+            if p.run.derailed != (p.run.max_lift >= criterion || p.run.diverged) {
+                return Err(format!(
+                    "run at PGA {}: derailed = {} does not follow from lift {} m (criterion \
+                     {criterion} m) and diverged = {}",
+                    p.pga, p.run.derailed, p.run.max_lift, p.run.diverged
+                ));
+            }
+        }
+        match run_at(s.start) {
+            Some(r) if r.derailed == self.derails_at_start => {}
+            Some(_) => return Err("derails_at_start disagrees with the run at the start".into()),
+            None => return Err(format!("no run at the start PGA {}", s.start)),
+        }
+        if self.any_diverged != self.points.iter().any(|p| p.run.diverged) {
+            return Err("any_diverged disagrees with the runs".into());
+        }
+        let non_monotonic =
+            self.points.iter().enumerate().any(|(i, p)| {
+                p.run.derailed && self.points[i + 1..].iter().any(|q| !q.run.derailed)
+            });
+        if self.non_monotonic != non_monotonic {
+            return Err("non_monotonic disagrees with the runs".into());
+        }
+        match (self.critical_pga, self.last_safe_pga) {
+            (None, Some(ls)) => {
+                if ls != cap {
+                    return Err(format!(
+                        "censored with last safe PGA {ls}, not the cap {cap}"
+                    ));
+                }
+                if run_at(cap).is_none_or(|r| r.derailed) {
+                    return Err(format!("censored but no safe run at the cap {cap}"));
+                }
+            }
+            (None, None) => return Err("censored without a last safe PGA".into()),
+            (Some(c), ls) => {
+                if run_at(c).is_none_or(|r| !r.derailed) {
+                    return Err(format!("critical PGA {c} is not a derailing run"));
+                }
+                if s.refine.is_none() && !on_grid(c) {
+                    return Err(format!(
+                        "critical PGA {c} is not on the grid {} + k {}",
+                        s.start, s.step
+                    ));
+                }
+                if let Some(ls) = ls {
+                    if ls >= c {
+                        return Err(format!(
+                            "last safe PGA {ls} is not below the critical PGA {c}"
+                        ));
+                    }
+                    if run_at(ls).is_none_or(|r| r.derailed) {
+                        return Err(format!("last safe PGA {ls} is not a safe run"));
+                    }
+                    if s.refine.is_none() && !on_grid(ls) {
+                        return Err(format!(
+                            "last safe PGA {ls} is not on the grid {} + k {}",
+                            s.start, s.step
+                        ));
+                    }
+                    if s.refine.is_none()
+                        && !non_monotonic
+                        && grid(((ls - s.start) / s.step).round() as i64 + 1) != c
+                    {
+                        return Err(format!(
+                            "last safe PGA {ls} and critical PGA {c} are not adjacent grid values"
+                        ));
+                    }
+                } else if !self.derails_at_start {
+                    return Err(format!(
+                        "critical PGA {c} without a last safe PGA, yet safe at the start"
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Simulate at `pga` unless a run at that PGA exists; returns whether it derailed.
@@ -350,5 +456,55 @@ mod tests {
         let r = run_ida(&s, model);
         assert!((r.critical_pga.unwrap() - 2.0).abs() < 1e-9);
         assert!(r.non_monotonic, "{r:?}");
+    }
+
+    #[test]
+    fn every_result_of_the_search_passes_its_consistency_check() {
+        let linear = IdaSettings {
+            search: Search::Linear,
+            monotonic_check: 3,
+            ..Default::default()
+        };
+        let refined = IdaSettings {
+            refine: Some(0.001),
+            ..Default::default()
+        };
+        for s in [IdaSettings::default(), linear, refined] {
+            // censored, derailing at the start, walking down to the bottom, ordinary
+            for thr in [0.05, 0.55, 1.05, 2.83, 7.77, 19.95, 25.0] {
+                let r = run_ida(&s, linear_model(thr));
+                assert_eq!(r.check(&s, 0.028), Ok(()), "thr {thr}, {s:?}: {r:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_consistency_check_refuses_edited_results() {
+        let s = IdaSettings::default();
+        let r = run_ida(&s, linear_model(2.83));
+        assert_eq!(r.check(&s, 0.028), Ok(()));
+        // critical PGA edited to another run's PGA (a safe one), to an off-grid value, or to
+        // the last safe one
+        let mut e = r.clone();
+        e.critical_pga = Some(1.0);
+        assert!(e.check(&s, 0.028).is_err());
+        let mut e = r.clone();
+        e.critical_pga = Some(2.95);
+        assert!(e.check(&s, 0.028).is_err());
+        let mut e = r.clone();
+        e.last_safe_pga = e.critical_pga;
+        assert!(e.check(&s, 0.028).is_err());
+        // a run's lift edited below the criterion while it still counts as derailed
+        let mut e = r.clone();
+        let k = e.points.iter().position(|p| p.run.derailed).unwrap();
+        e.points[k].run.max_lift = 0.01;
+        assert!(e.check(&s, 0.028).is_err());
+        // censored but a derailing run at the cap
+        let mut e = r.clone();
+        e.critical_pga = None;
+        e.last_safe_pga = Some(20.0);
+        assert!(e.check(&s, 0.028).is_err());
+        // another criterion than the one the runs were judged with
+        assert!(r.check(&s, 0.05).is_err());
     }
 }

@@ -83,6 +83,18 @@ pub enum ReplayError {
         /// Resulting full scale, counts.
         counts: f64,
     },
+    /// A setting outside the bounds a replay accepts.
+    #[error("{what} = {value} is outside {lo} ..= {hi}")]
+    Bounds {
+        /// The setting.
+        what: String,
+        /// Value given.
+        value: f64,
+        /// Smallest accepted value.
+        lo: f64,
+        /// Largest accepted value.
+        hi: f64,
+    },
     /// The record is empty.
     #[error("record {name} has no samples")]
     EmptyRecord {
@@ -232,6 +244,37 @@ pub struct Replay {
     pub dropped: u32,
 }
 
+/// Lowest device sample rate a replay accepts (Hz).
+pub const MIN_RATE_HZ: f64 = 50.0;
+/// Highest device sample rate a replay accepts (Hz): strong-motion accelerometers sample at
+/// 100-1000 Hz.
+pub const MAX_RATE_HZ: f64 = 1000.0;
+/// Longest quiet time, stuck time or quiet tail a replay accepts (s): ten minutes, far beyond
+/// any event-detection setting, and a bound on the samples the tail adds.
+pub const MAX_TIME_S: f64 = 600.0;
+
+/// Checks a configuration before any signal is built: the rate and the tail in their bounds,
+/// and the evaluator configuration as firmware_core validates it with `table`.
+pub fn check_config(cfg: &ReplayConfig, table: &Table) -> Result<(), ReplayError> {
+    let bad = |what: &str, value: f64, lo: f64, hi: f64| {
+        Err(ReplayError::Bounds {
+            what: what.to_string(),
+            value,
+            lo,
+            hi,
+        })
+    };
+    if !(MIN_RATE_HZ..=MAX_RATE_HZ).contains(&cfg.rate_hz) {
+        return bad("sample rate (Hz)", cfg.rate_hz, MIN_RATE_HZ, MAX_RATE_HZ);
+    }
+    if !(0.0..=MAX_TIME_S).contains(&cfg.tail_s) {
+        return bad("quiet tail (s)", cfg.tail_s, 0.0, MAX_TIME_S);
+    }
+    Evaluator::<DEFAULT_PERIODS, 1>::new(&cfg.evaluator_config(), table)
+        .map(|_| ())
+        .map_err(|reason| ReplayError::Config { reason })
+}
+
 /// Reads and decodes a table; `None` takes [`BUILTIN_TABLE`] from the working directory or
 /// from the workspace this binary was built in.
 pub fn load_table(path: Option<&Path>) -> Result<(Table, PathBuf), ReplayError> {
@@ -343,6 +386,7 @@ pub fn replay_record(
             name: record.name.clone(),
         });
     }
+    check_config(cfg, table)?;
     let mut input = sensor_signal(record, cfg);
     let record_samples = input.len();
     let mut counts: Vec<i32> = input.iter().map(|&a| cfg.sensor.counts(a)).collect();

@@ -87,6 +87,145 @@ impl Default for CampaignSettings {
     }
 }
 
+/// Most bridge frequencies a campaign may have (the paper's campaign has 19).
+pub const MAX_FREQS: usize = 1000;
+/// Most PGA grid steps from the start to the cap (the paper's grid 1.0..20.0 by 0.1 has 190).
+pub const MAX_PGA_STEPS: f64 = 100_000.0;
+/// Most bootstrap resamples.
+pub const MAX_BOOTSTRAP: usize = 1_000_000;
+/// Most worker threads.
+pub const MAX_THREADS: usize = 1024;
+/// Fastest train speed accepted (km/h): the wheel-rail speed record is 574.8 km/h.
+pub const MAX_SPEED_KMH: f64 = 600.0;
+/// Integration step bounds (s): the contact needs at most 1 ms; below 1 µs a run would take
+/// ten thousand times the default's steps for nothing.
+pub const DT_RANGE_S: (f64, f64) = (1e-6, 1e-3);
+/// Longest free-vibration tail after a record (s).
+pub const MAX_TAIL_S: f64 = 600.0;
+
+impl CampaignSettings {
+    /// Checks every number before any work is sized by it (grids, durations, counts); NaN and
+    /// infinities are refused by name. Called on the command line's settings and again on the
+    /// settings read back from a shard's `campaign.json`.
+    pub fn validate(&self) -> Result<(), RunError> {
+        use crate::config::num;
+        let bad = |m: String| Err(RunError::Invalid(m));
+        let within = |v: f64, lo: f64, hi: f64| v >= lo && v <= hi;
+        if self.freqs.is_empty() || self.freqs.len() > MAX_FREQS {
+            return bad(format!(
+                "{} bridge frequencies: a campaign needs 1 ..= {MAX_FREQS}",
+                self.freqs.len()
+            ));
+        }
+        if let Some(f) = self
+            .freqs
+            .iter()
+            .find(|f| !within(**f, f64::MIN_POSITIVE, crate::config::MAX_BRIDGE_FREQ_HZ))
+        {
+            return bad(format!(
+                "bridge frequency {} Hz: must be positive and at most {} Hz",
+                num(*f),
+                crate::config::MAX_BRIDGE_FREQ_HZ
+            ));
+        }
+        if self.max_records == Some(0) {
+            return bad("--max-records must be at least 1".into());
+        }
+        if let Some(d) = self.max_duration {
+            if !(d > 0.0 && d.is_finite()) {
+                return bad(format!(
+                    "--max-duration = {} s: must be positive and finite",
+                    num(d)
+                ));
+            }
+        }
+        if !(0.0..1.0).contains(&self.bridge_damping) {
+            return bad(format!(
+                "bridge damping {} must be in [0, 1)",
+                self.bridge_damping
+            ));
+        }
+        if !within(self.speed_kmh, f64::MIN_POSITIVE, MAX_SPEED_KMH) {
+            return bad(format!(
+                "speed {} km/h must be positive and at most {MAX_SPEED_KMH} km/h",
+                num(self.speed_kmh)
+            ));
+        }
+        let ida = &self.ida;
+        let max_pga = records::MAX_ABS_ACC_MPS2;
+        if !(within(ida.start, f64::MIN_POSITIVE, max_pga)
+            && within(ida.cap, ida.start, max_pga)
+            && ida.step > 0.0
+            && ida.step.is_finite())
+        {
+            return bad(format!(
+                "PGA grid start {} step {} cap {} m/s2: need 0 < start <= cap <= {max_pga} m/s2 \
+                 (100 g) and a positive finite step",
+                num(ida.start),
+                num(ida.step),
+                num(ida.cap)
+            ));
+        }
+        let steps = (ida.cap - ida.start) / ida.step;
+        if steps.is_nan() || steps > MAX_PGA_STEPS {
+            return bad(format!(
+                "PGA grid start {} step {} cap {} m/s2 has {} steps, more than {MAX_PGA_STEPS}",
+                num(ida.start),
+                num(ida.step),
+                num(ida.cap),
+                num(steps.floor())
+            ));
+        }
+        if let crate::ida::Search::Bracket { stride: 0 } = ida.search {
+            return bad("the bracketed search needs a stride of at least 1 step".into());
+        }
+        if let Some(tol) = ida.refine {
+            // below step / 2^30 the bisection would stop on rounding, not on the tolerance
+            if !(tol < ida.step && tol >= ida.step * 2f64.powi(-30)) {
+                return bad(format!(
+                    "--refine = {} m/s2: must be below the step {} and at least step / 2^30",
+                    num(tol),
+                    num(ida.step)
+                ));
+            }
+        }
+        if !within(self.dt, DT_RANGE_S.0, DT_RANGE_S.1) {
+            return bad(format!(
+                "integration step {} s must be in {} ..= {} s",
+                num(self.dt),
+                DT_RANGE_S.0,
+                DT_RANGE_S.1
+            ));
+        }
+        if !within(self.tail, 0.0, MAX_TAIL_S) {
+            return bad(format!(
+                "tail {} s must be in 0 ..= {MAX_TAIL_S} s",
+                num(self.tail)
+            ));
+        }
+        if !(self.criterion > 0.0 && self.criterion.is_finite()) {
+            return bad(format!(
+                "wheel-lift criterion {} m must be positive",
+                self.criterion
+            ));
+        }
+        let r = &self.reduce;
+        if r.n_boot > MAX_BOOTSTRAP {
+            return bad(format!(
+                "--bootstrap {} exceeds {MAX_BOOTSTRAP} resamples",
+                r.n_boot
+            ));
+        }
+        if !(r.level > 0.0 && r.level < 1.0) {
+            return bad(format!(
+                "bootstrap confidence level {} must be in (0, 1)",
+                r.level
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Campaign errors.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -153,6 +292,7 @@ pub fn load_records(s: &CampaignSettings) -> Result<Vec<Record>, RunError> {
             let n = ((d / r.dt).floor() as usize + 1).min(r.acc.len());
             r.acc.truncate(n);
         }
+        // the readers refuse non-finite values, so the PGA is finite here
         if r.pga().is_nan() || r.pga() <= 0.0 {
             return Err(RunError::Invalid(format!("record {} has zero PGA", r.name)));
         }
@@ -226,11 +366,7 @@ pub struct Inputs {
 
 /// Load and hash everything a campaign needs.
 pub fn prepare_inputs(s: &CampaignSettings, shard: Shard) -> Result<Inputs, RunError> {
-    if s.freqs.is_empty() || s.freqs.iter().any(|f| !(f.is_finite() && *f > 0.0)) {
-        return Err(RunError::Invalid(
-            "bridge frequencies must be positive".into(),
-        ));
-    }
+    s.validate()?;
     let records = load_records(s)?;
     let vehicle = load_vehicle(&s.vehicle)?;
     let contact = NonlinearContact::new(&ContactConfig::default())
@@ -379,7 +515,7 @@ pub fn run_shard(
         .file
         .shard
         .select(&all_pairs(inputs.records.len(), s.freqs.len()));
-    let ck = campaign::open_checkpoint(out, &inputs.file.settings_hash)?;
+    let ck = campaign::open_checkpoint(out, &inputs.file.settings_hash, &s.ida, s.criterion)?;
     let done_before = pairs.iter().filter(|k| ck.contains(k)).count();
     let bar = if opts.progress {
         let b = indicatif::ProgressBar::new(pairs.len() as u64);
@@ -429,22 +565,55 @@ pub fn merge_shards(
     dirs: &[PathBuf],
 ) -> Result<(CampaignFile, BTreeMap<PairKey, PairResult>), RunError> {
     let mut file: Option<CampaignFile> = None;
-    let mut all = BTreeMap::new();
+    let mut all: BTreeMap<PairKey, PairResult> = BTreeMap::new();
+    // the shard folder each pair came from, to name both sides of a conflict
+    let mut from: BTreeMap<PairKey, &Path> = BTreeMap::new();
     for d in dirs {
         let p = d.join("campaign.json");
         let f: CampaignFile = serde_json::from_str(&std::fs::read_to_string(&p).map_err(io(&p))?)
             .map_err(|e| RunError::Invalid(format!("{}: {e}", p.display())))?;
         if let Some(first) = &file {
-            if first.settings_hash != f.settings_hash {
+            if first.settings_hash != f.settings_hash || first.settings != f.settings {
                 return Err(RunError::Invalid(format!(
                     "{} belongs to another campaign",
                     d.display()
                 )));
             }
         }
-        let entries: BTreeMap<PairKey, PairResult> =
-            read_entries(&d.join("checkpoint.jsonl"), &f.settings_hash)?;
-        all.extend(entries);
+        f.settings
+            .validate()
+            .map_err(|e| RunError::Invalid(format!("{}: {e}", p.display())))?;
+        let (ida, criterion) = (f.settings.ida, f.settings.criterion);
+        let entries: BTreeMap<PairKey, PairResult> = read_entries(
+            &d.join("checkpoint.jsonl"),
+            &f.settings_hash,
+            &|_, r: &PairResult| r.check(&ida, criterion),
+        )?;
+        for (k, v) in entries {
+            match all.get(&k) {
+                Some(old) if *old != v => {
+                    return Err(RunError::Invalid(format!(
+                        "record {} at {} Hz is finished in both {} and {} with different results \
+                         (critical PGA {:?} and {:?}); the shards disagree, rerun that pair",
+                        k.record + 1,
+                        f.settings
+                            .freqs
+                            .get(k.freq as usize)
+                            .copied()
+                            .unwrap_or(f64::NAN),
+                        from[&k].display(),
+                        d.display(),
+                        old.ida.critical_pga,
+                        v.ida.critical_pga
+                    )));
+                }
+                Some(_) => {}
+                None => {
+                    from.insert(k, d);
+                    all.insert(k, v);
+                }
+            }
+        }
         file.get_or_insert(f);
     }
     let mut file = file.ok_or_else(|| RunError::Invalid("no shard folders given".into()))?;

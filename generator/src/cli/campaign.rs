@@ -144,10 +144,19 @@ pub fn parse_freqs(s: &str) -> Result<Vec<f64>, String> {
             b.trim().parse().map_err(|_| bad())?,
             c.trim().parse().map_err(|_| bad())?,
         );
-        if !(c > 0.0 && b >= a && a > 0.0) {
+        if !(c > 0.0 && b >= a && a > 0.0 && b.is_finite()) {
             return Err(bad());
         }
-        let n = ((b - a) / c + 1e-9).floor() as usize;
+        // the grid size is checked before the grid is built
+        let n = ((b - a) / c + 1e-9).floor();
+        if n.is_nan() || n >= runner::MAX_FREQS as f64 {
+            return Err(format!(
+                "frequencies `{s}`: {} frequencies, more than the {} a campaign may have",
+                crate::config::num(n + 1.0),
+                runner::MAX_FREQS
+            ));
+        }
+        let n = n as usize;
         Ok((0..=n)
             .map(|i| ((a + i as f64 * c) * 1e9).round() / 1e9)
             .collect())
@@ -155,7 +164,7 @@ pub fn parse_freqs(s: &str) -> Result<Vec<f64>, String> {
         let v: Result<Vec<f64>, _> = s.split(',').map(|x| x.trim().parse::<f64>()).collect();
         let v = v.map_err(|_| bad())?;
         if v.is_empty()
-            || v.iter().any(|f| f.is_nan() || *f <= 0.0)
+            || v.iter().any(|f| !f.is_finite() || *f <= 0.0)
             || v.windows(2).any(|w| w[1] <= w[0])
         {
             return Err(bad());
@@ -172,20 +181,10 @@ impl CampaignArgs {
     /// The validated settings.
     pub fn settings(&self) -> Result<CampaignSettings, CliError> {
         let freqs = parse_freqs(&self.freqs).map_err(invalid)?;
-        if !(self.pga_step > 0.0 && self.pga_start > 0.0 && self.pga_cap >= self.pga_start) {
-            return Err(invalid(
-                "need 0 < pga-start <= pga-cap and pga-step > 0".into(),
-            ));
+        if self.stride == 0 {
+            return Err(invalid("--stride must be at least 1 grid step".into()));
         }
-        if !(self.speed > 0.0 && self.dt > 0.0 && self.dt <= 1e-3 && self.tail >= 0.0) {
-            return Err(invalid(
-                "need speed > 0, 0 < dt <= 1e-3 s, tail >= 0".into(),
-            ));
-        }
-        if !(0.0..1.0).contains(&self.damping) {
-            return Err(invalid("damping must be in [0, 1)".into()));
-        }
-        Ok(CampaignSettings {
+        let s = CampaignSettings {
             records: match &self.records {
                 None => RecordSource::Builtin,
                 Some(p) => RecordSource::Folder {
@@ -214,7 +213,7 @@ impl CampaignArgs {
                 search: match self.search {
                     SearchKind::Linear => Search::Linear,
                     SearchKind::Bracket => Search::Bracket {
-                        stride: self.stride.max(1),
+                        stride: self.stride,
                     },
                 },
                 refine: self.refine,
@@ -231,7 +230,9 @@ impl CampaignArgs {
                 n_boot: self.bootstrap,
                 ..Default::default()
             },
-        })
+        };
+        s.validate()?;
+        Ok(s)
     }
 }
 
@@ -254,6 +255,14 @@ fn bake_into(out: &Path, dest: &Path) -> Result<(), CliError> {
 /// Runs `generator campaign`.
 pub fn run(a: CampaignArgs) -> Result<(), CliError> {
     let settings = a.settings()?;
+    if a.threads
+        .is_some_and(|n| !(1..=runner::MAX_THREADS).contains(&n))
+    {
+        return Err(invalid(format!(
+            "--threads must be 1 ..= {}",
+            runner::MAX_THREADS
+        )));
+    }
     let shard = match &a.shard {
         Some(s) => Shard::parse(s).map_err(invalid)?,
         None => Shard::ALL,

@@ -90,10 +90,28 @@ pub struct ReplayArgs {
 pub fn run(a: ReplayArgs) -> Result<(), CliError> {
     let source = a.input.source()?;
     let pga = a.input.pga()?;
-    let freq = config::positive("--bridge-freq", a.bridge_freq)?;
+    let freq = config::bridge_freq("--bridge-freq", a.bridge_freq)?;
     let zeta = config::damping("--bridge-zeta", a.bridge_zeta)?;
-    let rate = config::positive("--rate", a.rate)?;
+    // every bound is checked here, before the record is read and the signal built: the rate
+    // and the tail size the signal
+    let rate = config::in_range(
+        "--rate",
+        a.rate,
+        replay::MIN_RATE_HZ,
+        replay::MAX_RATE_HZ,
+        "Hz",
+    )?;
     let quiet = config::positive("--quiet", a.quiet)?;
+    let quiet = config::in_range("--quiet", quiet, 0.0, replay::MAX_TIME_S, "s")?;
+    let stuck = config::in_range("--stuck", a.stuck, 0.0, replay::MAX_TIME_S, "s")?;
+    let tail = match a.tail {
+        Some(t) => config::in_range("--tail", t, 0.0, replay::MAX_TIME_S, "s")?,
+        None => quiet + 1.0,
+    };
+    let trigger = config::positive("--trigger", a.trigger)?;
+    let trigger = config::in_range("--trigger", trigger, 0.0, config::MAX_PGA_MPS2, "m/s2")?;
+    let caution = config::in_range("--caution", a.caution, 0.0, 1.0, "")?;
+    let stop = config::in_range("--stop", a.stop, 0.0, 1.0, "")?;
     let mode = match a.mode {
         SensorMode::Deck => Mode::Deck,
         SensorMode::Ground => Mode::Ground,
@@ -107,19 +125,20 @@ pub fn run(a: ReplayArgs) -> Result<(), CliError> {
         },
         sensor: Sensor::new(a.counts_scale, a.clip)?,
         levels: Levels {
-            caution_pf: a.caution,
-            stop_pf: a.stop,
+            caution_pf: caution,
+            stop_pf: stop,
         },
         detector: DetectorConfig {
-            trigger_mps2: a.trigger,
+            trigger_mps2: trigger,
             quiet_s: quiet,
-            stuck_s: a.stuck,
+            stuck_s: stuck,
             offset_limit_mps2: 0.2,
             offset_tau_s: 30.0,
         },
-        tail_s: a.tail.unwrap_or(quiet + 1.0),
+        tail_s: tail,
     };
     let (table, table_path) = replay::load_table(a.table.as_deref())?;
+    replay::check_config(&cfg, &table)?;
     let (rec, _) = load_scaled(&source, pga)?;
     let r = replay::replay_record(&rec, &cfg, &table)?;
     let text = if a.json {

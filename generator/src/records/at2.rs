@@ -17,7 +17,9 @@
 
 use std::path::Path;
 
-use super::{check_dt, parse_value, stem, Format, Record, RecordError, RecordMeta, Unit};
+use super::{
+    check_dt, check_duration, scaled_value, stem, Format, Record, RecordError, RecordMeta, Unit,
+};
 
 /// Reads an `.AT2` file.
 pub fn read_at2(path: &Path) -> Result<Record, RecordError> {
@@ -107,13 +109,14 @@ pub fn parse(path: &Path, text: &str) -> Result<Record, RecordError> {
         .map_err(|_| bad(4, format!("DT `{dt_s}` is not a number")))?;
     let dt = check_dt(path, 4, dt_raw)?;
     let c = unit.to_si();
-    let mut acc = Vec::with_capacity(npts);
+    // sized by the values read, never by the header's NPTS (compared below)
+    let mut acc = Vec::new();
     let mut last_line = 4;
     for (k, l) in lines.iter().enumerate().skip(4) {
         let line_no = k + 1;
         let mut any = false;
         for tok in l.split_whitespace() {
-            acc.push(parse_value(path, line_no, tok)? * c);
+            acc.push(scaled_value(path, line_no, tok, c, 1.0)?);
             any = true;
         }
         if any {
@@ -134,6 +137,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Record, RecordError> {
             found: acc.len(),
         });
     }
+    check_duration(path, 4, dt, acc.len())?;
     let meta = RecordMeta {
         source: Some(path.to_path_buf()),
         format,

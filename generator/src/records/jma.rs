@@ -18,7 +18,9 @@
 
 use std::path::Path;
 
-use super::{check_dt, parse_value, stem, Format, Record, RecordError, RecordMeta, Unit};
+use super::{
+    check_dt, check_duration, scaled_value, stem, Format, Record, RecordError, RecordMeta, Unit,
+};
 
 /// True when the bytes start like a JMA CSV (`SITE CODE=` in the first line).
 pub fn looks_like(bytes: &[u8]) -> bool {
@@ -98,8 +100,10 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<Vec<Record>, RecordError> {
                 format!("expected {} fields, found {}", data.len(), f.len()),
             ));
         }
+        // the unit is declared in the header, before the column line (checked below if not)
+        let c_si = unit.map(Unit::to_si).unwrap_or(1.0);
         for (col, tok) in data.iter_mut().zip(f) {
-            col.push(parse_value(path, line_no, tok)?);
+            col.push(scaled_value(path, line_no, tok, 1.0, c_si)?);
         }
     }
     let columns =
@@ -117,6 +121,7 @@ pub fn parse(path: &Path, bytes: &[u8]) -> Result<Vec<Record>, RecordError> {
             line: last,
         });
     }
+    check_duration(path, f_line, dt, data[0].len())?;
     let c = unit.to_si();
     Ok(columns
         .into_iter()

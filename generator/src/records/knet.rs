@@ -22,7 +22,9 @@
 
 use std::path::Path;
 
-use super::{check_dt, parse_value, stem, Format, Record, RecordError, RecordMeta, Unit};
+use super::{
+    check_dt, check_duration, scaled_value, stem, Format, Record, RecordError, RecordMeta, Unit,
+};
 
 /// True when `text` starts like a K-NET / KiK-net ASCII file.
 pub fn looks_like(text: &str) -> bool {
@@ -121,7 +123,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Record, RecordError> {
     let mut acc = Vec::new();
     for (k, l) in lines.iter().enumerate().skip(start) {
         for tok in l.split_whitespace() {
-            acc.push(parse_value(path, k + 1, tok)? * scale);
+            acc.push(scaled_value(path, k + 1, tok, scale, Unit::Gal.to_si())?);
         }
     }
     if acc.is_empty() {
@@ -130,6 +132,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Record, RecordError> {
             line: lines.len(),
         });
     }
+    check_duration(path, f_line, dt, acc.len())?;
+    // every value is within the bound, so the mean and the offset-free values are finite
     let mean = acc.iter().sum::<f64>() / acc.len() as f64;
     acc.iter_mut()
         .for_each(|a| *a = (*a - mean) * Unit::Gal.to_si());

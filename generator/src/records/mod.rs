@@ -19,6 +19,12 @@
 //!
 //! Every reader reports a malformed file as a [`RecordError`] that names the file and the
 //! 1-based line.
+//!
+//! Bounds: a header count never sizes an allocation (the readers allocate from the values read
+//! and compare with the declared count afterwards); a time step must lie in (0, [`MAX_DT_S`]],
+//! a record must last at most [`MAX_DURATION_S`], and every value, *after* conversion to m/s²,
+//! must be finite and at most [`MAX_ABS_ACC_MPS2`] in magnitude. A file outside these bounds is
+//! refused with its line, before any work is sized by it.
 
 pub mod at2;
 pub mod jma;
@@ -34,6 +40,22 @@ pub use manifest::{read_folder, read_manifest, ComponentChoice};
 
 /// Standard gravity (m/s²), the conversion factor of records in g.
 pub const G: f64 = 9.80665;
+
+/// Largest time step a record may have (s). Strong-motion records are sampled at 50 Hz or
+/// faster (dt <= 0.02 s); a step of a second resolves nothing of a structure's response, and a
+/// larger one is a misread header (DT = 1e6 would ask a 0.1 ms resample for 10^10 samples per
+/// record second).
+pub const MAX_DT_S: f64 = 1.0;
+
+/// Longest record accepted (s), (n - 1) dt. The longest strong-motion records met (K-NET and
+/// KiK-net of the 2011 Tohoku earthquake) last 300 s; half an hour bounds every resample and
+/// simulation built from a record (at the vehicle's 0.1 ms step: 1.8e7 samples).
+pub const MAX_DURATION_S: f64 = 1800.0;
+
+/// Largest |ground acceleration| accepted after conversion to m/s²: 100 g. The largest PGA
+/// ever recorded is about 4.4 g (Iwate-Miyagi 2008); a value beyond 100 g is a unit or scale
+/// error, and values near the f64 range overflow to infinity in the spectra.
+pub const MAX_ABS_ACC_MPS2: f64 = 100.0 * G;
 
 /// Unit of acceleration values in a file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -301,6 +323,16 @@ pub enum RecordError {
         /// The unit text found.
         unit: String,
     },
+    /// A value or a record outside the physical bounds of the module docs (after conversion).
+    #[error("{path}:{line}: {reason}")]
+    OutOfRange {
+        /// File.
+        path: PathBuf,
+        /// Line of the value (or of the declaration that makes the record too long).
+        line: usize,
+        /// What is out of range, with the bound.
+        reason: String,
+    },
     /// No data at all.
     #[error("{path}:{line}: no acceleration values")]
     Empty {
@@ -401,16 +433,80 @@ pub(crate) fn parse_value(path: &Path, line: usize, tok: &str) -> Result<f64, Re
     Ok(v)
 }
 
-/// Checks a time step read at `line`.
-pub(crate) fn check_dt(path: &Path, line: usize, dt: f64) -> Result<f64, RecordError> {
-    if dt > 0.0 && dt.is_finite() {
-        Ok(dt)
+/// Parses one value of a data line and multiplies it by the unit factor `c` (to m/s², or to
+/// gal for K-NET counts), refusing a result that is not finite or exceeds
+/// [`MAX_ABS_ACC_MPS2`] (`c_si` converts the scaled value to m/s² for that check).
+pub(crate) fn scaled_value(
+    path: &Path,
+    line: usize,
+    tok: &str,
+    c: f64,
+    c_si: f64,
+) -> Result<f64, RecordError> {
+    let v = parse_value(path, line, tok)? * c;
+    check_converted(path, line, tok, v * c_si)?;
+    Ok(v)
+}
+
+/// Refuses a value `si` (m/s², converted from the text `shown` of `line`) that is not finite or
+/// exceeds [`MAX_ABS_ACC_MPS2`].
+pub(crate) fn check_converted(
+    path: &Path,
+    line: usize,
+    shown: &str,
+    si: f64,
+) -> Result<(), RecordError> {
+    if si.is_finite() && si.abs() <= MAX_ABS_ACC_MPS2 {
+        Ok(())
     } else {
-        Err(RecordError::BadDt {
+        Err(RecordError::OutOfRange {
             path: path.to_path_buf(),
             line,
-            dt,
-            reason: "must be positive and finite".into(),
+            reason: format!(
+                "`{shown}` is {si:e} m/s2 after conversion, beyond the {MAX_ABS_ACC_MPS2} m/s2 \
+                 (100 g) a ground motion can reach (wrong unit or scale?)"
+            ),
+        })
+    }
+}
+
+/// Checks a time step read at `line`: positive, finite, at most [`MAX_DT_S`].
+pub(crate) fn check_dt(path: &Path, line: usize, dt: f64) -> Result<f64, RecordError> {
+    let bad = |reason: String| RecordError::BadDt {
+        path: path.to_path_buf(),
+        line,
+        dt,
+        reason,
+    };
+    if !(dt > 0.0 && dt.is_finite()) {
+        Err(bad("must be positive and finite".into()))
+    } else if dt > MAX_DT_S {
+        Err(bad(format!(
+            "longer than {MAX_DT_S} s: no strong-motion record is sampled that coarsely"
+        )))
+    } else {
+        Ok(dt)
+    }
+}
+
+/// Checks that `n` samples at `dt` (declared at `line`) last at most [`MAX_DURATION_S`].
+pub(crate) fn check_duration(
+    path: &Path,
+    line: usize,
+    dt: f64,
+    n: usize,
+) -> Result<(), RecordError> {
+    let t = dt * n.saturating_sub(1) as f64;
+    if t <= MAX_DURATION_S {
+        Ok(())
+    } else {
+        Err(RecordError::OutOfRange {
+            path: path.to_path_buf(),
+            line,
+            reason: format!(
+                "{n} samples at dt = {dt} s last {t} s, longer than the {MAX_DURATION_S} s \
+                 a record may last"
+            ),
         })
     }
 }

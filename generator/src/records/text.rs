@@ -12,7 +12,8 @@
 use std::path::Path;
 
 use super::{
-    check_dt, decode_text, parse_value, stem, Format, Record, RecordError, RecordMeta, Unit,
+    check_converted, check_dt, check_duration, decode_text, parse_value, scaled_value, stem,
+    Format, Record, RecordError, RecordMeta, Unit,
 };
 
 fn read_text(path: &Path) -> Result<String, RecordError> {
@@ -148,10 +149,21 @@ pub fn parse_two_column(
                 }
             }
             // The mean step is less sensitive to the printing resolution of the time column.
-            (times[n - 1] - times[0]) / (n - 1) as f64
+            check_dt(
+                path,
+                lines_of[n - 1],
+                (times[n - 1] - times[0]) / (n - 1) as f64,
+            )?
         }
     };
+    check_duration(path, lines_of[0], dt, n)?;
     let c = unit.to_si();
+    // the unit is known only after the header: each value is checked once converted
+    for (v, &line) in vals.iter().zip(&lines_of) {
+        if !(v * c).is_finite() || (v * c).abs() > super::MAX_ABS_ACC_MPS2 {
+            check_converted(path, line, &format!("{v:e}"), v * c)?;
+        }
+    }
     let mut meta = RecordMeta {
         source: Some(path.to_path_buf()),
         format: Format::TwoColumn,
@@ -202,7 +214,7 @@ pub fn parse_single_column(
     for (k, l) in text.lines().enumerate().skip(skip_lines) {
         last = k + 1;
         for tok in fields(l) {
-            acc.push(parse_value(path, k + 1, tok)? * c);
+            acc.push(scaled_value(path, k + 1, tok, c, 1.0)?);
         }
     }
     if acc.is_empty() {
@@ -211,6 +223,7 @@ pub fn parse_single_column(
             line: last.max(1),
         });
     }
+    check_duration(path, 1, dt, acc.len())?;
     Ok(Record {
         name: stem(path),
         dt,
@@ -278,8 +291,10 @@ pub fn parse_elcentro_dat(path: &Path, text: &str) -> Result<Record, RecordError
             ended = true;
             break;
         }
+        // the unit is declared in the header, before the data (refused below if not)
+        let c_si = unit.map(Unit::to_si).unwrap_or(1.0);
         for tok in l.split_whitespace() {
-            acc_raw.push(parse_value(path, line_no, tok)?);
+            acc_raw.push(scaled_value(path, line_no, tok, 1.0, c_si)?);
         }
     }
     if !in_data {
@@ -308,6 +323,7 @@ pub fn parse_elcentro_dat(path: &Path, text: &str) -> Result<Record, RecordError
             });
         }
     }
+    check_duration(path, npts.map(|(_, l)| l).unwrap_or(1), dt, acc_raw.len())?;
     let mut meta = RecordMeta {
         source: Some(path.to_path_buf()),
         format: Format::ElCentroDat,
