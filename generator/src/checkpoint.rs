@@ -358,7 +358,21 @@ where
         path: path.to_path_buf(),
         source,
     })?;
-    let parsed = parse(path, &bytes, settings_hash, check)?;
+    entries_from_bytes(path, &bytes, settings_hash, check)
+}
+
+/// [`read_entries`] on the bytes of a checkpoint file (`path` only names it in errors).
+pub fn entries_from_bytes<K, V>(
+    path: &Path,
+    bytes: &[u8],
+    settings_hash: &str,
+    check: EntryCheck<'_, K, V>,
+) -> Result<BTreeMap<K, V>, CheckpointError>
+where
+    K: Ord + Clone + Serialize + DeserializeOwned,
+    V: Clone + PartialEq + Serialize + DeserializeOwned,
+{
+    let parsed = parse(path, bytes, settings_hash, check)?;
     if parsed.valid_len == 0 {
         return Err(CheckpointError::Corrupt {
             path: path.to_path_buf(),

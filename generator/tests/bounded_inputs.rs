@@ -218,6 +218,41 @@ fn campaign_grids_and_durations_are_bounded_before_any_work() {
     assert!(!Path::new(out).join("checkpoint.jsonl").exists());
 }
 
+#[test]
+fn the_other_commands_check_their_numbers_before_any_work() {
+    refused(
+        &["simulate", "suite:1", "--speed", "inf"],
+        &["--speed", "inf"],
+    );
+    refused(&["simulate", "suite:1", "--pga", "1e308"], &["--pga"]);
+    refused(&["sweep", "--amplitude", "1e308"], &["--amplitude"]);
+    refused(&["sweep", "--speed", "NaN"], &["--speed", "NaN"]);
+    refused(&["modes", "--speed=-300"], &["--speed"]);
+    refused(&["hunting", "--duration", "1e12"], &["--duration"]);
+    refused(&["hunting", "--speeds", "200:1e9:1"], &["200:1e9:1"]);
+    refused(&["hunting", "--speeds", "200,900"], &["--speeds", "900"]);
+    refused(
+        &["vbi-check", "--record", "x.AT2", "--duration", "1e12"],
+        &["--duration"],
+    );
+    refused(
+        &["vbi-check", "--record", "x.AT2", "--pga", "1,1e308"],
+        &["--pga"],
+    );
+    refused(
+        &["vbi-check", "--record", "x.AT2", "--cars", "1000000"],
+        &["--cars"],
+    );
+    refused(
+        &["verify", "--records", "x.AT2", "--pgas", "1,1e308"],
+        &["--pgas"],
+    );
+    refused(
+        &["verify", "--records", "x.AT2", "--speed", "inf"],
+        &["--speed"],
+    );
+}
+
 /// A K-NET ASCII file (17 header lines) with the given sampling frequency, scale factor and
 /// count lines (line 18 onwards).
 fn knet(freq: &str, scale: &str, counts: &str) -> String {

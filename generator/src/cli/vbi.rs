@@ -69,6 +69,35 @@ pub struct VbiCheckArgs {
 
 /// Runs the check.
 pub fn run(a: VbiCheckArgs) -> Result<(), CliError> {
+    use crate::config::{in_range, pga, positive};
+    in_range(
+        "--speed-kmh",
+        a.speed_kmh,
+        f64::MIN_POSITIVE,
+        crate::runner::MAX_SPEED_KMH,
+        "km/h",
+    )?;
+    positive("--duration", a.duration)?;
+    in_range(
+        "--duration",
+        a.duration,
+        0.0,
+        crate::runner::MAX_TAIL_S,
+        "s",
+    )?;
+    in_range("--cars", a.cars as f64, 1.0, 64.0, "cars")?;
+    in_range(
+        "--bridge-substeps",
+        a.bridge_substeps as f64,
+        1.0,
+        1000.0,
+        "",
+    )?;
+    positive("--rail-height", a.rail_height)?;
+    in_range("--rail-height", a.rail_height, 0.0, 10.0, "m")?;
+    for p in &a.pga {
+        pga("--pga", *p)?;
+    }
     let rec = records::read_record(&a.record)?;
     let bridge = a.fem.build()?;
     let track = TrackParams {

@@ -27,6 +27,18 @@ fn contact() -> Result<crate::contact::NonlinearContact, CliError> {
     default_contact().map_err(|e| CliError::Run(crate::runner::RunError::Contact(e.to_string())))
 }
 
+/// A train speed flag (km/h) checked: positive, at most the campaign's bound.
+fn speed_kmh(name: &'static str, kmh: f64) -> Result<f64, CliError> {
+    let v = crate::config::in_range(
+        name,
+        kmh,
+        f64::MIN_POSITIVE,
+        crate::runner::MAX_SPEED_KMH,
+        "km/h",
+    )?;
+    Ok(v)
+}
+
 fn vehicle_err(e: crate::vehicle::VehicleError) -> CliError {
     CliError::Run(crate::runner::RunError::Vehicle(e))
 }
@@ -59,6 +71,7 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
     let source = a.record.source()?;
     let pga = a.record.pga()?;
     let sdof = a.record.bridge()?;
+    speed_kmh("--speed", a.speed)?;
     let (r, scale) = super::load_scaled(&source, pga)?;
     let deck = match &sdof {
         Some(b) => bridge::deck_motion(b, &r.acc, r.dt),
@@ -210,6 +223,8 @@ pub struct SweepArgs {
 
 /// Runs `generator sweep`.
 pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
+    speed_kmh("--speed", a.speed)?;
+    crate::config::pga("--amplitude", a.amplitude)?;
     let v = vehicle(&a.vehicle)?;
     let c = contact()?;
     let p = Prepared::new(&v, &TrackParams::default(), &c, a.speed / 3.6).map_err(vehicle_err)?;
@@ -268,6 +283,7 @@ pub struct ModesArgs {
 
 /// Runs `generator modes`.
 pub fn run_modes(a: ModesArgs) -> Result<(), CliError> {
+    speed_kmh("--speed", a.speed)?;
     let v = vehicle(&a.vehicle)?;
     let c = contact()?;
     let p = Prepared::new(&v, &TrackParams::default(), &c, a.speed / 3.6).map_err(vehicle_err)?;
@@ -320,6 +336,18 @@ pub struct HuntingArgs {
 pub fn run_hunting(a: HuntingArgs) -> Result<(), CliError> {
     let speeds = super::campaign::parse_freqs(&a.speeds)
         .map_err(|e| CliError::Run(crate::runner::RunError::Invalid(e)))?;
+    for s in &speeds {
+        speed_kmh("--speeds", *s)?;
+    }
+    crate::config::in_range("--disturbance", a.disturbance, 0.0, 0.1, "m")?;
+    crate::config::positive("--duration", a.duration)?;
+    crate::config::in_range(
+        "--duration",
+        a.duration,
+        0.0,
+        crate::runner::MAX_TAIL_S,
+        "s",
+    )?;
     let v = vehicle(&a.vehicle)?;
     let c = contact()?;
     let ms: Vec<f64> = speeds.iter().map(|s| s / 3.6).collect();

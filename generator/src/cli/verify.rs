@@ -44,13 +44,29 @@ fn invalid(m: String) -> CliError {
 
 /// Runs `generator verify`.
 pub fn run(a: VerifyArgs) -> Result<(), CliError> {
-    let table = crate::bake::read_table(&a.table).map_err(|e| CliError::Run(RunError::Bake(e)))?;
     let freqs = super::campaign::parse_freqs(&a.freqs).map_err(invalid)?;
     let pgas = if a.pgas.trim() == "recorded" {
         None
     } else {
         Some(super::campaign::parse_freqs(&a.pgas).map_err(invalid)?)
     };
+    for f in &freqs {
+        crate::config::bridge_freq("--freqs", *f)?;
+    }
+    for p in pgas.iter().flatten() {
+        crate::config::pga("--pgas", *p)?;
+    }
+    crate::config::in_range(
+        "--speed",
+        a.speed,
+        f64::MIN_POSITIVE,
+        crate::runner::MAX_SPEED_KMH,
+        "km/h",
+    )?;
+    if let Some(az) = a.azimuth {
+        crate::config::in_range("--azimuth", az, -360.0, 360.0, "degrees")?;
+    }
+    let table = crate::bake::read_table(&a.table).map_err(|e| CliError::Run(RunError::Bake(e)))?;
     let records = if a.records.is_dir() {
         records::read_folder(&a.records, ComponentChoice::First)?
     } else if let Some(az) = a.azimuth {

@@ -1,0 +1,93 @@
+//! The evaluator with an arbitrary configuration and an arbitrary count stream, on the
+//! committed fragility table: `Evaluator::new` refuses or accepts, `push`, `report_gap` and the
+//! message queue never panic. The first 64 bytes make the configuration (half of the inputs
+//! map them into the documented ranges so that the stream gets exercised, half use them raw,
+//! NaN and infinities included); the rest is the stream of i32 counts.
+#![no_main]
+
+use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::{BridgeSpec, Config, Evaluator, Mode, Table, DEFAULT_PERIODS};
+use libfuzzer_sys::fuzz_target;
+
+const TABLE: &[u8] = include_bytes!("../../../tables/derailment_fragility.drft");
+
+fn f64_at(d: &[u8], i: usize) -> f64 {
+    let mut b = [0u8; 8];
+    b.copy_from_slice(&d[i..i + 8]);
+    f64::from_le_bytes(b)
+}
+
+/// `lo + (hi - lo) * u` for a fraction u taken from a byte pair.
+fn ranged(d: &[u8], i: usize, lo: f64, hi: f64) -> f64 {
+    let u = f64::from(u16::from_le_bytes([d[i], d[i + 1]])) / 65535.0;
+    lo + (hi - lo) * u
+}
+
+fuzz_target!(|data: &[u8]| {
+    if data.len() < 64 {
+        return;
+    }
+    let (c, stream) = data.split_at(64);
+    let table = Table::decode(TABLE).expect("the committed table decodes");
+    let mode = if c[0] & 1 == 0 { Mode::Deck } else { Mode::Ground };
+    let cfg = if c[0] & 2 == 0 {
+        Config {
+            rate_hz: ranged(c, 2, 50.0, 1000.0),
+            lsb_mps2: 10f64.powf(ranged(c, 4, -6.0, -1.0)),
+            full_scale_counts: 1 + (u32::from_le_bytes([c[6], c[7], c[8], 0]) % (1 << 23)) as i32,
+            mode,
+            bridges: [BridgeSpec {
+                freq_hz: ranged(c, 10, 0.5, 5.0),
+                damping: ranged(c, 12, 0.0, 0.2),
+            }],
+            levels: Levels {
+                caution_pf: ranged(c, 14, 0.01, 0.5),
+                stop_pf: ranged(c, 16, 0.5, 0.99),
+            },
+            detector: DetectorConfig {
+                trigger_mps2: ranged(c, 18, 0.001, 1.0),
+                quiet_s: ranged(c, 20, 0.1, 30.0),
+                stuck_s: ranged(c, 22, 0.0, 10.0),
+                offset_limit_mps2: ranged(c, 24, 0.01, 1.0),
+                offset_tau_s: ranged(c, 26, 1.0, 60.0),
+            },
+        }
+    } else {
+        Config {
+            rate_hz: f64_at(c, 1),
+            lsb_mps2: f64_at(c, 9),
+            full_scale_counts: i32::from_le_bytes([c[17], c[18], c[19], c[20]]),
+            mode,
+            bridges: [BridgeSpec {
+                freq_hz: f64_at(c, 21),
+                damping: f64_at(c, 29),
+            }],
+            levels: Levels {
+                caution_pf: f64_at(c, 37),
+                stop_pf: f64_at(c, 45),
+            },
+            detector: DetectorConfig {
+                trigger_mps2: f64_at(c, 53),
+                quiet_s: f64::from(c[61]),
+                stuck_s: f64::from(c[62]) / 8.0,
+                offset_limit_mps2: 0.2,
+                offset_tau_s: f64::from(c[63]),
+            },
+        }
+    };
+    let Ok(mut ev) = Evaluator::<DEFAULT_PERIODS, 1>::new(&cfg, &table) else {
+        return;
+    };
+    for (k, w) in stream.chunks_exact(4).enumerate() {
+        let raw = i32::from_le_bytes([w[0], w[1], w[2], w[3]]);
+        let out = if k % 97 == 96 {
+            ev.report_gap((raw as u32) % 1000)
+        } else {
+            ev.push(raw)
+        };
+        if !out.faults.is_empty() {
+            assert!(!out.is_safe(), "a fault reads safe");
+        }
+        while ev.next_message().is_some() {}
+    }
+});
