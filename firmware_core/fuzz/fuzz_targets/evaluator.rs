@@ -29,7 +29,11 @@ fuzz_target!(|data: &[u8]| {
     }
     let (c, stream) = data.split_at(64);
     let table = Table::decode(TABLE).expect("the committed table decodes");
-    let mode = if c[0] & 1 == 0 { Mode::Deck } else { Mode::Ground };
+    let mode = if c[0] & 1 == 0 {
+        Mode::Deck
+    } else {
+        Mode::Ground
+    };
     let cfg = if c[0] & 2 == 0 {
         Config {
             rate_hz: ranged(c, 2, 50.0, 1000.0),

@@ -17,7 +17,11 @@ fuzz_target!(|data: &[u8]| {
             let again = message::decode(&mut frame).expect("an encoded message decodes");
             let mut buf2 = [0u8; MAX_FRAME];
             let n2 = message::encode(&again, &mut buf2).expect("it encodes again");
-            assert_eq!(&buf[..n], &buf2[..n2], "encode, decode, encode changed the bytes");
+            assert_eq!(
+                &buf[..n],
+                &buf2[..n2],
+                "encode, decode, encode changed the bytes"
+            );
         }
     }
     for piece in data.split(|&b| b == 0) {

@@ -23,6 +23,10 @@ fuzz_target!(|body: &[u8]| {
         let again = Table::decode(&out[..n]).expect("a re-encoded table decodes");
         let mut out2 = [0u8; MAX_TABLE_BYTES];
         let n2 = again.encode(&mut out2).expect("it encodes again");
-        assert_eq!(&out[..n], &out2[..n2], "encode, decode, encode changed the bytes");
+        assert_eq!(
+            &out[..n],
+            &out2[..n2],
+            "encode, decode, encode changed the bytes"
+        );
     }
 });
