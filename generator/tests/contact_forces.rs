@@ -1,11 +1,35 @@
 //! Forces: creep power, zero creepage, the friction limit, the geometric normal penetration on the
 //! flange and two-point (tread + flange) contact.
 use generator::contact::creep::creep_forces;
+use generator::contact::profile::WheelProfile;
 use generator::contact::{ContactConfig, NonlinearContact};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelsetState};
 
 fn model() -> NonlinearContact {
     NonlinearContact::new(&ContactConfig::default()).expect("default contact model")
+}
+
+/// The contact model with the wheel fitted to the digitised LMA profile.
+fn fitted_model() -> NonlinearContact {
+    NonlinearContact::new(&ContactConfig {
+        wheel: WheelProfile::lma_fitted(),
+        ..ContactConfig::default()
+    })
+    .expect("fitted-wheel contact model")
+}
+
+/// Wheelset height (m) at which the deeper-touching wheel of the pair at `ws` (with `z = 0`)
+/// overlaps its rail by `overlap` and the other at least as much as its gap allows.
+fn touching_height(m: &NonlinearContact, ws: &WheelsetState, overlap: f64) -> f64 {
+    let rail = RailState::default();
+    let gap = |side| {
+        m.contact_geometry(side, &WheelsetState { z: 0.0, ..*ws }, &rail)
+            .iter()
+            .filter(|p| p.valid)
+            .map(|p| p.gap)
+            .fold(f64::INFINITY, f64::min)
+    };
+    -gap(Side::Left).max(gap(Side::Right)) - overlap
 }
 
 /// Deterministic pseudo-random numbers in [-1, 1).
@@ -261,11 +285,13 @@ fn displaced_and_yawed_wheelset_get_the_classic_creep_signs() {
     let v = 83.3;
     let rs = m.spin_radius();
     // lateral shift to the left: the left wheel rolls on the larger radius
-    let ws = WheelsetState {
+    // (both wheels in contact: the height from the geometry, 70 um beyond the higher wheel's
+    // first touch, instead of a fixed height that depends on the profile's clearance)
+    let mut ws = WheelsetState {
         y: 0.003,
-        z: -3.2e-4,
         ..Default::default()
     };
+    ws.z = touching_height(&m, &ws, 7e-5);
     let l = m.evaluate(Side::Left, &ws, &rail, v);
     let r = m.evaluate(Side::Right, &ws, &rail, v);
     let (pl, pr) = (l.patches[0], r.patches[0]);
@@ -285,11 +311,11 @@ fn displaced_and_yawed_wheelset_get_the_classic_creep_signs() {
     // yaw to the left (psi > 0) at y = 0: lateral creepage -psi in the track frame, lateral creep
     // forces to the left on both wheels
     let psi = 0.002;
-    let ws = WheelsetState {
+    let mut ws = WheelsetState {
         psi,
-        z: -3.2e-4,
         ..Default::default()
     };
+    ws.z = touching_height(&m, &ws, 7e-5);
     let l = m.evaluate(Side::Left, &ws, &rail, v);
     let r = m.evaluate(Side::Right, &ws, &rail, v);
     // wheel frames: lateral positive towards the field side (+y left wheel, -y right wheel)
@@ -309,18 +335,16 @@ fn displaced_and_yawed_wheelset_get_the_classic_creep_signs() {
     assert!(fy > 0.0, "{fy}");
 }
 
-#[test]
-fn forces_stay_continuous_through_contact_jumps() {
-    // Sweep the wheelset towards the left rail at constant 80 um overlap: the contact jumps
-    // from the tread into the hollow (~6.8 mm) and from the root to the flange face (~9.6 mm).
-    // Two-point contact carries the load across each jump, so the force changes smoothly.
-    let m = model();
+/// Largest relative step of the wheel force `(F_y, F_z)` over 1 um of lateral shift at constant
+/// 80 um vertical overlap, 0 to `y_to` (m): `(step, y, poses in two-point contact)`.
+fn largest_force_step(m: &NonlinearContact, y_to: f64) -> (f64, f64, usize) {
     let d = m.without_tables();
     let rail = RailState::default();
     let mut prev: Option<[f64; 3]> = None;
     let mut worst = (0.0f64, 0.0f64);
     let mut two = 0;
-    for i in 0..10_000 {
+    let n = (y_to / 1e-6).round() as usize;
+    for i in 0..n {
         let y = i as f64 * 1e-6;
         let g = d.contact_geometry(
             Side::Left,
@@ -352,12 +376,35 @@ fn forces_stay_continuous_through_contact_jumps() {
         }
         prev = Some(r.force);
     }
+    (worst.0, worst.1, two)
+}
+
+#[test]
+fn forces_stay_continuous_through_contact_jumps() {
+    // Sweep the wheelset towards the left rail at constant 80 um overlap: the contact jumps
+    // from the tread into the hollow (~6.8 mm) and from the root to the flange face (~9.6 mm).
+    // Two-point contact carries the load across each jump, so the force changes smoothly.
+    let (worst, y, two) = largest_force_step(&model(), 0.010);
     eprintln!(
-        "largest relative force step over 1 um: {:.3} at y = {:.3} mm; {two} of 10000 poses in \
-         two-point contact",
-        worst.0,
-        worst.1 * 1e3
+        "default: largest relative force step over 1 um: {worst:.3} at y = {:.3} mm; {two} of \
+         10000 poses in two-point contact",
+        y * 1e3
     );
     assert!(two > 0);
-    assert!(worst.0 < 0.05, "force jump {} at y {}", worst.0, worst.1);
+    assert!(worst < 0.05, "force jump {worst} at y {y}");
+    // The fitted LMA wheel runs on its cone and first hollow arc without a jump to 6.5 mm;
+    // beyond, its R89.8 hollow against the rail's R80 shoulder and its root give shallow double
+    // minima where this sweep steps (reported: a continuity the model does not have there).
+    let (worst, y, two) = largest_force_step(&fitted_model(), 0.0065);
+    eprintln!(
+        "fitted: largest relative force step over 1 um to 6.5 mm: {worst:.3} at y = {:.3} mm; \
+         {two} poses in two-point contact",
+        y * 1e3
+    );
+    assert!(worst < 0.05, "force jump {worst} at y {y}");
+    let (worst, y, _) = largest_force_step(&fitted_model(), 0.010);
+    eprintln!(
+        "fitted: largest relative force step over 1 um to 10 mm: {worst:.3} at y = {:.3} mm",
+        y * 1e3
+    );
 }

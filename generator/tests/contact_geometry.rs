@@ -4,6 +4,7 @@ mod common;
 
 use std::path::PathBuf;
 
+use generator::contact::conicity::DeltaR;
 use generator::contact::geometry::SearchPose;
 use generator::contact::profile::{read_two_column, RailProfile, WheelProfile};
 use generator::contact::{ContactConfig, ContactPoint, NonlinearContact};
@@ -272,4 +273,121 @@ fn analytic_profiles_give_a_similar_curve_report() {
         eprintln!("analytic vs digitised |dr| difference up to 3 mm: {worst:.3} mm");
         assert!(worst < 0.1, "{worst}");
     }
+}
+
+/// Published equivalent conicity of the LMA wheel on CHN60 rails canted 1:40, new profiles:
+/// about 0.04 (Zhang, Chi et al., J. Mech. Eng. 2025, 61(24):180, as quoted in PARAMETERS.md 3.4).
+const PUBLISHED_LMA_CHN60_CONICITY: f64 = 0.04;
+
+/// `Δr` every 0.05 mm up to 10 mm, rigid contact.
+fn delta_r(m: &NonlinearContact) -> DeltaR {
+    DeltaR::of(m, 0.010, 5e-5).expect("rigid contact up to 10 mm")
+}
+
+/// The fitted analytic wheel on the analytic CHN60 head.
+fn fitted() -> ContactConfig {
+    ContactConfig {
+        wheel: WheelProfile::lma_fitted(),
+        ..Default::default()
+    }
+}
+
+/// The fitted wheel against known values, without the digitised profiles: EN 15302 conicity
+/// at 3 mm near the published 0.04, a conicity that grows with the amplitude (the hollow starts
+/// on the field side of the nominal circle), no contact-point jump of more than 5 mm before
+/// 8.5 mm, flange contact from 8.5-9.5 mm. The default cone-band wheel fails the first three
+/// (0.0256 at every amplitude to 6 mm; a 24.7 mm tread-to-root jump at 6.65 mm).
+#[test]
+fn fitted_lma_wheel_gives_the_lma_running_band() {
+    let m = direct(fitted());
+    let c = curve(&m, &YS);
+    print("fitted LMA-type on analytic CHN60, inward cant 1:40", &c);
+    assert!((c[0].2 - (1.0f64 / 40.0).atan().to_degrees()).abs() < 0.1);
+    let first_flange = c.iter().find(|t| t.2 > 25.0).map(|t| t.0).unwrap();
+    assert!(
+        (8.5..=9.5).contains(&first_flange),
+        "flange contact at {first_flange} mm"
+    );
+    let d = delta_r(&m);
+    for k in 1..=8 {
+        let a = k as f64 * 1e-3;
+        eprintln!(
+            "amplitude {k} mm: EN 15302 {:.4}, harmonic {:.4}, Δr/(2y) {:.4}",
+            d.en15302_conicity(a).unwrap(),
+            d.harmonic_conicity(a).unwrap(),
+            d.secant_conicity(a).unwrap()
+        );
+    }
+    let g3 = d.en15302_conicity(0.003).unwrap();
+    assert!(
+        (g3 - PUBLISHED_LMA_CHN60_CONICITY).abs() < 0.008,
+        "EN 15302 conicity at 3 mm {g3}"
+    );
+    let (g1, g5) = (
+        d.en15302_conicity(0.001).unwrap(),
+        d.en15302_conicity(0.005).unwrap(),
+    );
+    assert!(g5 > g3 + 0.008 && g3 > g1 + 0.006, "{g1} {g3} {g5}");
+    let (y, jump) = d.largest_contact_jump(0.0085);
+    eprintln!(
+        "largest contact-point jump up to 8.5 mm: {:.2} mm at y = {:.2} mm",
+        jump * 1e3,
+        y * 1e3
+    );
+    assert!(jump < 5e-3, "contact jump {jump} m at y = {y} m");
+}
+
+/// The fitted wheel on the analytic head against the digitised LMA wheel on the digitised CHN60
+/// head: `Δr(y)` up to 8 mm (within 0.02 mm + 5 % to 6.5 mm, where both run on the hollow
+/// tread; within 0.3 mm from 6.5 to 8 mm, where both move onto the R90 hollow and the small rail
+/// differences shift where), and the EN 15302 conicity at 3 mm within 0.003. The default
+/// cone-band wheel differs by 0.48 mm at 6.5 mm and 2.3 mm at 7 mm, and its 3 mm conicity is
+/// 0.0256 against 0.0333.
+#[test]
+fn fitted_lma_wheel_follows_the_digitised_delta_r_to_8_mm() {
+    let Some((w, r)) = digitised() else { return };
+    let a = delta_r(&direct(fitted()));
+    let d = delta_r(&direct(ContactConfig {
+        wheel: w,
+        rail: r,
+        ..Default::default()
+    }));
+    let mut worst = [(0.0f64, 0.0f64); 2];
+    for i in 0..=160 {
+        let y = i as f64 * 5e-5;
+        let (ga, gd) = (a.at(y).unwrap(), d.at(y).unwrap());
+        let (k, tol) = if y <= 0.0065 + 1e-12 {
+            (0, 2e-5 + 0.05 * gd.abs())
+        } else {
+            (1, 3e-4)
+        };
+        let excess = (ga - gd).abs() / tol;
+        if excess > worst[k].0 {
+            worst[k] = (excess, y);
+        }
+        assert!(
+            (ga - gd).abs() < tol,
+            "y {:.2} mm: Δr {:.4} mm against digitised {:.4} mm",
+            y * 1e3,
+            ga * 1e3,
+            gd * 1e3
+        );
+    }
+    eprintln!(
+        "Δr against digitised: worst use of the tolerance {:.2} (y {:.2} mm) to 6.5 mm, {:.2} (y {:.2} mm) to 8 mm",
+        worst[0].0,
+        worst[0].1 * 1e3,
+        worst[1].0,
+        worst[1].1 * 1e3
+    );
+    let (ga, gd) = (
+        a.en15302_conicity(0.003).unwrap(),
+        d.en15302_conicity(0.003).unwrap(),
+    );
+    eprintln!("EN 15302 conicity at 3 mm: analytic {ga:.4}, digitised {gd:.4}");
+    assert!((ga - gd).abs() < 0.003, "{ga} vs {gd}");
+    assert!(
+        (gd - PUBLISHED_LMA_CHN60_CONICITY).abs() < 0.008,
+        "digitised {gd}"
+    );
 }

@@ -3,7 +3,9 @@ mod common;
 
 use std::path::PathBuf;
 
-use generator::contact::profile::{read_two_column, RailProfile, WheelProfile};
+use generator::contact::profile::{
+    read_two_column, LmaBand, RailProfile, WheelProfile, LMA_CONE_BAND, LMA_FITTED_BAND,
+};
 
 fn shared_dir() -> Option<PathBuf> {
     common::shared_dir("the digitised profiles")
@@ -101,20 +103,35 @@ fn analytic_lma_matches_flange_height_thickness_and_tread_slopes() {
     assert!((td - ta).abs() < 0.3e-3);
     assert!((sid - sia).abs() < 0.003);
     assert!((sod - soa).abs() < 0.005);
-    // the analytic tread over the running band (s from -30 to +30 mm) stays close in height
-    let mut worst = (0.0f64, 0.0);
-    for &(s, h) in dig.iter().filter(|p| p.0 > -0.030 && p.0 < 0.030) {
-        let (ha, _, _) = w.samples.eval(s).unwrap();
-        if (ha - h).abs() > worst.0 {
-            worst = ((ha - h).abs(), s);
+    // the analytic tread over the running band (s from -30 to +30 mm) stays close in height:
+    // within 1.5 mm for the default cone band, 0.02 mm for the fitted band
+    for (name, wheel, tol) in [
+        ("default", w.clone(), 1.5e-3),
+        ("fitted", WheelProfile::lma_fitted(), 0.02e-3),
+    ] {
+        let mut worst = (0.0f64, 0.0);
+        for &(s, h) in dig.iter().filter(|p| p.0 > -0.030 && p.0 < 0.030) {
+            let (ha, _, _) = wheel.samples.eval(s).unwrap();
+            if (ha - h).abs() > worst.0 {
+                worst = ((ha - h).abs(), s);
+            }
         }
+        eprintln!(
+            "{name}: tread band |s| < 30 mm: largest height deviation {:.4} mm at s = {:.1} mm",
+            worst.0 * 1e3,
+            worst.1 * 1e3
+        );
+        assert!(worst.0 < tol, "{name}: {} m", worst.0);
     }
-    eprintln!(
-        "tread band |s| < 30 mm: largest height deviation {:.3} mm at s = {:.1} mm",
-        worst.0 * 1e3,
-        worst.1 * 1e3
-    );
-    assert!(worst.0 < 1.5e-3);
+    // the fitted wheel's slope at the nominal circle (the hollow starts on the field side)
+    let (_, kd, _) = WheelProfile::from_file_points(&raw)
+        .unwrap()
+        .samples
+        .eval(0.0)
+        .unwrap();
+    let (_, ka, _) = WheelProfile::lma_fitted().samples.eval(0.0).unwrap();
+    eprintln!("slope at the nominal circle: digitised {kd:.4}, fitted {ka:.4}");
+    assert!((kd - ka).abs() < 5e-4, "{kd} vs {ka}");
 }
 
 #[test]
@@ -134,4 +151,70 @@ fn digitised_profiles_resample_smoothly() {
     let r = RailProfile::from_points(&pts).unwrap();
     let (z0, d0, _) = r.samples.eval(0.0).unwrap();
     assert!(z0.abs() < 1e-5 && d0.abs() < 1e-3);
+}
+
+/// RMS height difference (mm) of the band `b` from the smoothed digitised wheel over
+/// `-27 <= s <= 30` mm every 0.25 mm (the running band and the start of the root; field-side
+/// of -27 mm the digitised tread turns into its 1:15 part through a short transition that the
+/// analytic wheel replaces by a corner at -32.5 mm).
+fn band_rms(b: &LmaBand, dig: &WheelProfile) -> f64 {
+    let mut sum = 0.0;
+    let n = 229;
+    for k in 0..n {
+        let s = -27.0 + k as f64 * 0.25;
+        let Some(h) = b.height_mm(s) else {
+            return f64::INFINITY;
+        };
+        let hd = dig.samples.eval(s * 1e-3).unwrap().0 * 1e3;
+        sum += (h - hd) * (h - hd);
+    }
+    (sum / n as f64).sqrt()
+}
+
+/// The fitted running band is the least-squares fit to the digitised wheel: coordinate descent
+/// from the committed (rounded) values lowers the RMS height difference by less than 0.1 um, and
+/// the RMS is below 2 um (0.10 mm for the old pure-cone band).
+#[test]
+fn fitted_lma_band_is_the_least_squares_fit_to_the_digitised_wheel() {
+    let Some(dir) = shared_dir() else { return };
+    let raw = read_two_column(&dir.join("profiles/lma_wheel_digitised.txt")).unwrap();
+    let dig = WheelProfile::from_file_points(&raw).unwrap();
+    let band = |p: &[f64; 5]| LmaBand {
+        cone_end: p[0],
+        r1: p[1],
+        r1_end: p[2],
+        r2: p[3],
+        r2_end: p[4],
+    };
+    let b0 = LMA_FITTED_BAND;
+    let mut p = [b0.cone_end, b0.r1, b0.r1_end, b0.r2, b0.r2_end];
+    let committed = band_rms(&b0, &dig);
+    let mut best = committed;
+    let scale = [1.0, 50.0, 1.0, 10.0, 1.0];
+    for step in [0.05, 0.02, 0.01, 0.005, 0.002, 0.001] {
+        loop {
+            let mut improved = false;
+            for i in 0..5 {
+                for sign in [-1.0, 1.0] {
+                    let mut q = p;
+                    q[i] += sign * step * scale[i];
+                    let c = band_rms(&band(&q), &dig);
+                    if c < best - 1e-12 {
+                        (best, p, improved) = (c, q, true);
+                    }
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+    }
+    let old = band_rms(&LMA_CONE_BAND, &dig);
+    eprintln!(
+        "RMS height difference: committed band {:.5} mm, refined {:.5} mm at {p:?}, default cone band {:.4} mm",
+        committed, best, old
+    );
+    assert!(committed < 2e-3, "{committed} mm");
+    assert!(best > committed - 1e-4, "{best} against {committed}");
+    assert!(old > 0.05, "{old}");
 }

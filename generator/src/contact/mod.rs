@@ -67,7 +67,10 @@
 //! two-point contact carries the load across the tread-to-hollow jump (6.8 mm) and the
 //! root-to-face jump. The normal force is conservative to 1e-4 (work around a closed loop on the
 //! flange over the sum of |work|); exactly conservative it is not, because the contact angle,
-//! `G(R)` and the table candidates vary with the pose.
+//! `G(R)` and the table candidates vary with the pose. The wheel fitted to the digitised LMA
+//! profile ([`profile::WheelProfile::lma_fitted`]) keeps this continuity only up to 6.5 mm
+//! (at most 0.1 % per step); beyond, its nearly conformal hollow gives steps of up to 54 %
+//! (see the `profile` module doc for why it is not the default yet).
 //!
 //! ## Note on PARAMETERS.md 3.4
 //!
@@ -83,6 +86,7 @@ use std::sync::{Arc, Mutex};
 
 use crate::wheel_rail::{ContactPatch, RailState, Side, WheelRail, WheelResult, WheelsetState};
 
+pub mod conicity;
 pub mod creep;
 pub mod geometry;
 pub mod normal;

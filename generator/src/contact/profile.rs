@@ -7,21 +7,61 @@
 //!   35.39 mm, then a 1:20 flank down to 33 mm depth); it is symmetric.
 //! * Wheel: `h(s) = R(s) - r0`, radius above the nominal rolling circle, with `s` the lateral
 //!   coordinate along the axle from the nominal rolling circle, **positive towards the flange**.
-//!   The analytic LMA-type wheel (PARAMETERS.md 3.2 / 3.5, fitted to the digitised LMA shape):
-//!   1:15 outer tread for s < -32.5 mm, 1:40 cone from -32.5 mm to 0, hollow arcs R500 (0 to
-//!   12 mm, tangent to the cone) and R60 (12 to 33 mm), a root arc (R ~7.3 mm) tangent to it and to a straight 70° flange face through
-//!   (37.1 mm, 10 mm) (flange thickness 32.9 mm, measured from the back face at s = 70 mm at the
-//!   height 10 mm above the rolling circle), a tip arc tangent to the face with
-//!   its apex at h = 28 mm, s = 53.6 mm (flange height 28 mm), and a 70° back of flange to s = 70 mm.
-//! * Digitised profiles (two columns, mm, as in `../shared/profiles/`) are smoothed by a local
-//!   least-squares quadratic over a ±0.5 mm window at each grid point, which also gives the slope
-//!   and curvature.
+//!   The analytic LMA-type wheels (PARAMETERS.md 3.2 / 3.4 / 3.5): 1:15 outer tread for
+//!   s < -32.5 mm, 1:40 cone, then a running band [`LmaBand`] of two hollow arcs, a root arc
+//!   tangent to the second and to a straight 70° flange face through (37.1 mm, 10 mm) (measured
+//!   from the back face at s = 70 mm), a tip arc tangent to the face with its apex at h = 28 mm,
+//!   s = 53.6 mm (flange height 28 mm), and a 70° back of flange to s = 70 mm.
+//!   - [`WheelProfile::lma`], the default ([`LMA_CONE_BAND`]): the cone up to the nominal
+//!     circle, R500 to 12 mm, R60 to 33 mm (root arc R ~7.3 mm).
+//!   - [`WheelProfile::lma_fitted`] ([`LMA_FITTED_BAND`]): the cone to s = -4.27 mm, R449.7
+//!     through the nominal circle (slope 0.0345 there) to 10.78 mm, R89.8 to 28.47 mm.
+//! * Digitised profiles (two-column text, mm) are smoothed by a local least-squares quadratic over
+//!   a ±0.5 mm window at each grid point, which also gives the slope and curvature.
 //!
-//! Against the digitised profiles (test `contact_profiles`): the analytic CHN60 head is within
-//! 0.0045 mm (normal distance) of the digitised rail everywhere on the head; the analytic wheel
-//! has flange height 28.000 mm (digitised 28.025), flange thickness at 10 mm 32.900 mm
-//! (32.923), tread slopes 0.0250 / 0.0667 (0.0250 / 0.0667); its largest height deviation on the
-//! running band |s| < 30 mm is 0.32 mm (at s = 29.7 mm, the flange root).
+//! **Fit of the running band.** The five numbers of [`LmaBand`] minimise the RMS height
+//! difference from the smoothed digitised LMA wheel (the VTCM_simulation `wheel_fade` profile, see
+//! PARAMETERS.md 3.2) at -27 <= s <= 30 mm every 0.25 mm (coordinate descent, then rounded to
+//! 0.01 mm and 0.1 mm of radius; test `contact_profiles`): RMS 0.49 um, largest difference on
+//! |s| < 30 mm 9.5 um (at -30 mm, where the digitised tread turns into its 1:15 part). The
+//! earlier band, a pure 1:40 cone up to the nominal circle then R500 and R60 hollows to 33 mm
+//! ([`LMA_CONE_BAND`]), was 0.10 mm RMS and 0.32 mm at worst off the same profile.
+//!
+//! Against the digitised profiles (tests `contact_profiles`, `contact_geometry`): the analytic
+//! CHN60 head is within 0.0045 mm (normal distance) of the digitised rail everywhere on the head;
+//! both analytic wheels have flange height 28.000 mm (digitised 28.025) and tread slopes 0.0250 /
+//! 0.0667 (0.0250 / 0.0667); flange thickness at 10 mm 32.900 mm default, 33.055 mm fitted (the
+//! root arc then reaches above 10 mm), digitised 32.923 mm.
+//!
+//! **Contact geometry on the canted (1:40 inwards) CHN60 head**, rigid contact (see
+//! [`super::conicity`] for the three conicity definitions): the fitted wheel on the analytic
+//! head, the digitised pair, and the default (cone band) wheel on the analytic head.
+//!
+//! | amplitude (mm) | 1 | 2 | 3 | 4 | 5 | 6 | 7 | 8 |
+//! |---|---|---|---|---|---|---|---|---|
+//! | fitted, EN 15302 integral | 0.0256 | 0.0271 | 0.0350 | 0.0420 | 0.0482 | 0.0539 | 0.0581 | 0.0941 |
+//! | fitted, harmonic linearisation | 0.0256 | 0.0271 | 0.0352 | 0.0422 | 0.0485 | 0.0542 | 0.0583 | 0.1015 |
+//! | fitted, Δr/(2y) | 0.0256 | 0.0292 | 0.0393 | 0.0471 | 0.0539 | 0.0604 | 0.0622 | 0.1629 |
+//! | digitised pair, EN 15302 integral | 0.0254 | 0.0262 | 0.0333 | 0.0404 | 0.0466 | 0.0523 | 0.0612 | 0.0952 |
+//! | default (cone band), EN 15302 integral | 0.0256 | 0.0256 | 0.0256 | 0.0256 | 0.0256 | 0.0257 | 0.0796 | 0.1535 |
+//!
+//! (A published nominal value for LMA on CHN60 is about 0.04; PARAMETERS.md 3.4.) Contact-point
+//! jumps of the shift-side wheel up to 8.5 mm (0.05 mm steps): fitted 3.5 mm of `s` at
+//! y = 7.00 mm (from the R449.7 arc onto the R89.8 hollow); digitised pair 1.2 mm at 6.80 mm; the
+//! default jumps 24.7 mm at 6.65 mm, from the tread straight to the flange root. Centred, the
+//! contact sits 6.05 mm on the field side of the nominal circle on all three (rolling radius
+//! 0.42985 m default, 0.42983 m fitted and digitised).
+//!
+//! **Why the fitted wheel is not the default.** Its R89.8 hollow runs nearly conformal with the
+//! rail's R80 shoulder from about 7 mm of lateral shift (as the real LMA wheel on CHN60 does),
+//! and the gap then has shallow double minima that the contact search's two-patch rule (the
+//! deepest minimum and the deepest other one behind a 5 um barrier) does not handle: with it
+//! as the default, the energy test (`vehicle_energy`, creep off, 108 J disturbance) drifts by
+//! 44 J (117 J through the normal forces alone) instead of 0.08 J; tables and direct search
+//! differ by 96 % of the force at y = 7.13 mm (`contact_tables`); the force at constant
+//! overlap steps by up to 54 % over 1 um (`contact_forces`). The digitised wheel behaves the
+//! same way (a 143 % step at 9.85 mm). The switch is one line in
+//! [`super::ContactConfig::default`] once the search treats a conformal contact as one patch.
 use std::path::Path;
 
 use super::ContactError;
@@ -388,53 +428,104 @@ pub mod lma {
     pub const BACK_S: f64 = 70.0;
     /// Flange thickness at 10 mm above the rolling circle, from the back face (mm).
     pub const THICKNESS_10: f64 = 32.9;
-    /// First hollow-tread arc radius (mm), tangent to the 1:40 cone at s = 0.
-    pub const HOLLOW_R: f64 = 500.0;
-    /// End of the first hollow arc (mm).
-    pub const HOLLOW_END: f64 = 12.0;
-    /// Second hollow arc radius (mm).
-    pub const HOLLOW2_R: f64 = 60.0;
-    /// End of the second hollow arc (mm), where the root arc starts.
-    pub const HOLLOW2_END: f64 = 33.0;
     /// Start of the 1:15 outer tread (mm, negative = field side).
     pub const OUTER_START: f64 = -32.5;
 }
 
-impl WheelProfile {
-    /// The analytic LMA-type wheel (see the module doc), `s` from -70 mm to +70 mm.
-    pub fn lma() -> Self {
+/// The running band of the analytic LMA-type wheel (mm, `s` towards the flange): a 1:40 cone on
+/// the field side, two hollow arcs (concave up, each tangent to the piece before it, the first
+/// through the nominal rolling circle `s = 0, h = 0`), then the root arc into the flange face.
+/// [`LMA_CONE_BAND`] is the default wheel's, [`LMA_FITTED_BAND`] the fit to the digitised LMA
+/// wheel (see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LmaBand {
+    /// Where the first hollow arc leaves the 1:40 cone (mm, negative = field side).
+    pub cone_end: f64,
+    /// Radius of the first hollow arc (mm).
+    pub r1: f64,
+    /// End of the first hollow arc (mm).
+    pub r1_end: f64,
+    /// Radius of the second hollow arc (mm).
+    pub r2: f64,
+    /// End of the second hollow arc, where the root arc starts (mm).
+    pub r2_end: f64,
+}
+
+/// The running band fitted to the digitised LMA wheel (see the module doc).
+pub const LMA_FITTED_BAND: LmaBand = LmaBand {
+    cone_end: -4.27,
+    r1: 449.7,
+    r1_end: 10.78,
+    r2: 89.8,
+    r2_end: 28.47,
+};
+
+/// The band of the default analytic wheel: a pure 1:40 cone up to the nominal circle, R500 to
+/// 12 mm, R60 to 33 mm (equivalent conicity 0.026 at every amplitude up to 6 mm and a
+/// tread-to-root contact jump at 6.65 mm on the CHN60 head; see the module doc).
+pub const LMA_CONE_BAND: LmaBand = LmaBand {
+    cone_end: 0.0,
+    r1: 500.0,
+    r1_end: 12.0,
+    r2: 60.0,
+    r2_end: 33.0,
+};
+
+impl LmaBand {
+    /// The profile's segments with their right-end abscissae (mm); `None` if the pieces do not
+    /// join (an arc too small for its span, or no root arc tangent to both the hollow and the
+    /// flange face).
+    fn segments(&self) -> Option<Vec<(f64, Seg)>> {
         use lma::*;
         let k0: f64 = 1.0 / 40.0;
         let th0 = k0.atan();
-        // two hollow arcs, each tangent to the previous piece, concave up
-        let (c1x, c1h) = (-HOLLOW_R * th0.sin(), HOLLOW_R * th0.cos());
+        let (sa, r1) = (self.cone_end, self.r1);
+        // first hollow arc tangent to the cone at sa and through (0, 0)
+        let c1x = sa - r1 * th0.sin();
+        let q = r1 * r1 - c1x * c1x;
+        if !(q > 0.0 && sa <= 0.0 && self.r1_end > 0.0 && self.r2_end > self.r1_end) {
+            return None;
+        }
+        // (a cone up to the nominal circle: the centre height exactly as r1 cos th0, ha = 0)
+        let (c1h, ha) = if sa == 0.0 {
+            (r1 * th0.cos(), 0.0)
+        } else {
+            (q.sqrt(), q.sqrt() - r1 * th0.cos())
+        };
         let a1 = Seg::Arc {
             cx: c1x,
             ch: c1h,
-            r: HOLLOW_R,
+            r: r1,
             upper: false,
         };
-        let (q1h, _, _) = a1.eval(HOLLOW_END);
-        let th1 = ((HOLLOW_END - c1x) / HOLLOW_R).asin();
-        let (cbx, cbh) = (
-            HOLLOW_END - HOLLOW2_R * th1.sin(),
-            q1h + HOLLOW2_R * th1.cos(),
-        );
+        let (q1h, _, _) = a1.eval(self.r1_end);
+        let sin1 = (self.r1_end - c1x) / r1;
+        if !(sin1.abs() < 0.9) {
+            return None;
+        }
+        let th1 = sin1.asin();
+        let (cbx, cbh) = (self.r1_end - self.r2 * th1.sin(), q1h + self.r2 * th1.cos());
+        if !(self.r2_end - cbx < 0.9 * self.r2) {
+            return None;
+        }
         let a2 = Seg::Arc {
             cx: cbx,
             ch: cbh,
-            r: HOLLOW2_R,
+            r: self.r2,
             upper: false,
         };
-        let (p1h, _, _) = a2.eval(HOLLOW2_END);
-        let p1 = (HOLLOW2_END, p1h);
-        let n1 = ((cbx - p1.0) / HOLLOW2_R, (cbh - p1.1) / HOLLOW2_R);
+        let (p1h, _, _) = a2.eval(self.r2_end);
+        let p1 = (self.r2_end, p1h);
+        let n1 = ((cbx - p1.0) / self.r2, (cbh - p1.1) / self.r2);
         // flange face line through (BACK_S - THICKNESS_10, 10)
         let fa = FLANGE_ANGLE_DEG.to_radians();
         let l0 = (BACK_S - THICKNESS_10, 10.0);
         let nl = (-fa.sin(), fa.cos());
         let d0 = (p1.0 - l0.0) * nl.0 + (p1.1 - l0.1) * nl.1;
         let r2 = d0 / (1.0 - (n1.0 * nl.0 + n1.1 * nl.1));
+        if !(r2 > 0.5 && r2 < self.r2) {
+            return None;
+        }
         let c2 = (p1.0 + r2 * n1.0, p1.1 + r2 * n1.1);
         let p2 = (c2.0 - r2 * nl.0, c2.1 - r2 * nl.1);
         // tip arc tangent to the face, apex (TIP_S, FLANGE_HEIGHT)
@@ -442,25 +533,28 @@ impl WheelProfile {
         let ct = (TIP_S, FLANGE_HEIGHT - rt);
         let p3 = (ct.0 + rt * nl.0, ct.1 + rt * nl.1);
         let p4 = (ct.0 + rt * fa.sin(), ct.1 + rt * fa.cos());
-        let segs = [
+        if !(p2.0 > p1.0 && p3.0 > p2.0) {
+            return None;
+        }
+        Some(vec![
             (
                 OUTER_START,
                 Seg::Line {
                     x0: OUTER_START,
-                    h0: OUTER_START * k0,
+                    h0: ha + (OUTER_START - sa) * k0,
                     k: 1.0 / 15.0,
                 },
             ),
             (
-                0.0,
+                sa,
                 Seg::Line {
-                    x0: 0.0,
-                    h0: 0.0,
+                    x0: sa,
+                    h0: ha,
                     k: k0,
                 },
             ),
-            (HOLLOW_END, a1),
-            (HOLLOW2_END, a2),
+            (self.r1_end, a1),
+            (self.r2_end, a2),
             (
                 p2.0,
                 Seg::Arc {
@@ -495,14 +589,38 @@ impl WheelProfile {
                     k: -fa.tan(),
                 },
             ),
-        ];
-        let f = |s: f64| to_si(eval_piecewise(&segs, s * 1e3));
-        WheelProfile {
-            samples: SampledProfile::from_fn(-0.070, 0.070 + 1e-12, WHEEL_DX, f),
-        }
+        ])
     }
 
-    /// A wheel from digitised points in the file convention of `../shared/profiles/`
+    /// `h(s)` (mm) at `s_mm`; `None` if the pieces do not join.
+    pub fn height_mm(&self, s_mm: f64) -> Option<f64> {
+        Some(eval_piecewise(&self.segments()?, s_mm).0)
+    }
+}
+
+impl WheelProfile {
+    /// The default analytic LMA-type wheel, running band [`LMA_CONE_BAND`] (see the module
+    /// doc), `s` from -70 mm to +70 mm.
+    pub fn lma() -> Self {
+        Self::lma_with(&LMA_CONE_BAND).expect("the cone band joins")
+    }
+
+    /// The analytic LMA-type wheel with the running band fitted to the digitised LMA wheel,
+    /// [`LMA_FITTED_BAND`] (see the module doc for why it is not the default yet).
+    pub fn lma_fitted() -> Self {
+        Self::lma_with(&LMA_FITTED_BAND).expect("the fitted band joins")
+    }
+
+    /// The analytic LMA-type wheel with running band `band`; `None` if its pieces do not join.
+    pub fn lma_with(band: &LmaBand) -> Option<Self> {
+        let segs = band.segments()?;
+        let f = |s: f64| to_si(eval_piecewise(&segs, s * 1e3));
+        Some(WheelProfile {
+            samples: SampledProfile::from_fn(-0.070, 0.070 + 1e-12, WHEEL_DX, f),
+        })
+    }
+
+    /// A wheel from digitised points in the two-column file convention of the VTCM_simulation profiles
     /// (column 1 = lateral coordinate, negative towards the flange; column 2 = `r0 - R`), metres.
     /// Converted to `s = -col1`, `h = -col2`.
     pub fn from_file_points(points: &[(f64, f64)]) -> Result<Self, ContactError> {
