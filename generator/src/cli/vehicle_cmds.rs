@@ -7,7 +7,10 @@ use crate::irregularity::{GermanLevel, IrregularitySettings, TrackIrregularity};
 use crate::plots::{grid_charts, line_chart, Chart, Series};
 use crate::track::TrackParams;
 use crate::vehicle::modes::{modes, track_matrices, write_modes_csv};
-use crate::vehicle::sweep::{hunting_critical_speed, sweep, SweepConfig};
+use crate::vehicle::sweep::{
+    hunting_critical_speed, roll_stiffness_includes_weight, sway_roll_modes,
+    sway_roll_response_peak, sweep, SweepConfig, SweepPoint,
+};
 use crate::vehicle::{default_contact, Mechanism, Outcome, Prepared, SimConfig, Vehicle};
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -203,6 +206,18 @@ pub struct SweepArgs {
     /// Lateral rail acceleration amplitude (m/s²).
     #[arg(long, default_value_t = 3.0)]
     pub amplitude: f64,
+    /// Frequencies (Hz): `start:stop:step` or a comma list.
+    #[arg(long, default_value = "0.3:1.0:0.02")]
+    pub freqs: String,
+    /// Cycles over which the amplitude is ramped in.
+    #[arg(long, default_value_t = 3.0)]
+    pub ramp_cycles: f64,
+    /// Cycles at full amplitude before measuring.
+    #[arg(long, default_value_t = 2.0)]
+    pub settle_cycles: f64,
+    /// Cycles measured (at least 5).
+    #[arg(long, default_value_t = 5.0)]
+    pub measure_cycles: f64,
     /// Output folder for sweep.csv and sweep.svg.
     #[arg(long, default_value = "out/sweep")]
     pub out: PathBuf,
@@ -210,11 +225,32 @@ pub struct SweepArgs {
 
 /// Runs `generator sweep`.
 pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
+    let invalid = |m: String| CliError::Run(crate::runner::RunError::Invalid(m));
+    let frequencies = super::campaign::parse_freqs(&a.freqs).map_err(invalid)?;
+    if !(a.amplitude > 0.0 && a.amplitude.is_finite()) {
+        return Err(invalid(format!(
+            "--amplitude {}: expected a positive acceleration (m/s²)",
+            a.amplitude
+        )));
+    }
+    let cycles_ok = a.ramp_cycles >= 0.0
+        && a.settle_cycles >= 0.0
+        && a.measure_cycles >= 5.0
+        && a.ramp_cycles + a.settle_cycles + a.measure_cycles < 1e3;
+    if !cycles_ok {
+        return Err(invalid(
+            "need --ramp-cycles >= 0, --settle-cycles >= 0 and --measure-cycles >= 5 (fewer than 1000 cycles in all)".into(),
+        ));
+    }
     let v = vehicle(&a.vehicle)?;
     let c = contact()?;
     let p = Prepared::new(&v, &TrackParams::default(), &c, a.speed / 3.6).map_err(vehicle_err)?;
     let cfg = SweepConfig {
         acc_amplitude: a.amplitude,
+        frequencies,
+        ramp_cycles: a.ramp_cycles,
+        settle_cycles: a.settle_cycles,
+        measure_cycles: a.measure_cycles,
         ..SweepConfig::default()
     };
     let res = sweep(&p, &cfg);
@@ -223,8 +259,24 @@ pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
     let f = std::fs::File::create(&csv).map_err(write_err(&csv))?;
     res.write_csv(std::io::BufWriter::new(f))
         .map_err(write_err(&csv))?;
-    let xs: Vec<f64> = res.points.iter().map(|p| p.frequency).collect();
-    let ys: Vec<f64> = res.points.iter().map(|p| p.normalised).collect();
+    let r0 = crate::wheel_rail::WheelRail::nominal_radius(&c);
+    let (weight, _) = roll_stiffness_includes_weight(&v, &p);
+    let gravity = weight.unwrap_or(true);
+    let open = sway_roll_modes(&v, r0, false, gravity);
+    let closed = sway_roll_modes(&v, r0, true, gravity);
+    let open_peak = sway_roll_response_peak(&v, r0, false, gravity).0;
+    let closed_peak = sway_roll_response_peak(&v, r0, true, gravity).0;
+    let ok: Vec<&SweepPoint> = res.points.iter().filter(|p| !p.derailed).collect();
+    let xs: Vec<f64> = ok.iter().map(|p| p.frequency).collect();
+    let ys: Vec<f64> = ok.iter().map(|p| p.amplitude * 1e3).collect();
+    let top = ys.iter().cloned().fold(0.0, f64::max);
+    let mut series = vec![Series::new("car body relative to the rails", &xs, &ys)];
+    for (label, f) in [
+        ("closed form, stoppers open (damped peak)", open_peak),
+        ("closed form, stoppers closed (damped peak)", closed_peak),
+    ] {
+        series.push(Series::new(label, &[f, f], &[0.0, top]));
+    }
     line_chart(
         &a.out.join("sweep.svg"),
         &format!(
@@ -232,18 +284,41 @@ pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
             a.amplitude
         ),
         "excitation frequency [Hz]",
-        "car-body lateral amplitude / amplitude at 0.1 Hz",
-        &[Series::new("car body", &xs, &ys)],
+        "car-body lateral amplitude relative to the rails [mm]",
+        &series,
         false,
         false,
     )?;
-    println!("frequency_hz normalised");
+    println!("frequency_hz amplitude_mm gain stopper max_lift_mm derailed");
     for p in &res.points {
-        println!("{:>6.2} {:>8.3}", p.frequency, p.normalised);
+        println!(
+            "{:>6.2} {:>12.2} {:>6.3} {:>7} {:>11.2} {:>8}",
+            p.frequency,
+            p.amplitude * 1e3,
+            p.gain,
+            if p.stopper_engaged { "engaged" } else { "open" },
+            p.max_lift * 1e3,
+            if p.derailed { "yes" } else { "no" }
+        );
     }
+    let physics = match weight {
+        Some(true) => "with the weight's -m g h roll terms, as in the model",
+        Some(false) => "without weight terms, as in the model",
+        None => "with the weight's -m g h roll terms; the model's car roll stiffness matches neither closed form",
+    };
     println!(
-        "peak at {:.2} Hz: the vehicle's lateral (rocking) frequency; outputs in {}",
+        "closed-form car-body sway-roll ({physics}): stoppers open {:.3} Hz undamped, damped response peak {:.3} Hz, roll centre {:.2} m above the rail; stoppers closed {:.3} Hz, {:.3} Hz, roll centre {:.2} m",
+        open.frequencies[0],
+        open_peak,
+        open.roll_centres[0],
+        closed.frequencies[0],
+        closed_peak,
+        closed.roll_centres[0]
+    );
+    println!(
+        "peak at {:.2} Hz: the vehicle's rocking frequency at {} m/s²; outputs in {}",
         res.peak_frequency,
+        a.amplitude,
         a.out.display()
     );
     Ok(())
