@@ -214,6 +214,7 @@ fn digitised_lma_on_chn60_reproduces_parameters_3_4_only_with_outward_cant() {
             );
         }
     }
+    // (conicity as Δr/(2y), the figure the table quotes)
     let conicity = c[3].1 / (2.0 * 3.0);
     assert!((conicity - 0.061).abs() < 0.003, "{conicity}");
     // With the rails leaning inwards (1:40 towards the track centre, as on CHN60 track) the

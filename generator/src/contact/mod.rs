@@ -74,12 +74,13 @@
 //!
 //! ## Note on PARAMETERS.md 3.4
 //!
-//! The contact-geometry table of PARAMETERS.md 3.4 (centred contact angle 2.77 deg, equivalent
-//! conicity 0.061, contact 6.3 mm towards the flange) is reproduced to three digits by this code
-//! with the digitised profiles **only if the rails lean outwards** (cant -1:40); with the rails
-//! canted 1:40 towards the track centre (as specified) the same profiles give 1.43 deg, an
-//! equivalent conicity of 0.026 at 1 mm and 0.037 at 3 mm, and flange contact (> 25 deg) from
-//! 9 mm (test `contact_geometry`).
+//! The earlier contact-geometry table of PARAMETERS.md 3.4 (centred contact angle 2.77 deg,
+//! conicity 0.061 as `Δr/(2y)` at 3 mm, contact 6.3 mm towards the flange) is reproduced to three
+//! digits by this code with the digitised profiles **only if the rails lean outwards** (cant
+//! -1:40); with the rails canted 1:40 towards the track centre (as specified) the same profiles
+//! give 1.43 deg, `Δr/(2y)` of 0.025 at 1 mm and 0.037 at 3 mm (EN 15302 integral method: 0.025
+//! and 0.033, see [`conicity`]), and flange contact (> 25 deg) from 9 mm (test
+//! `contact_geometry`).
 // Negated comparisons are deliberate: they send NaN down the safe branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 use std::sync::{Arc, Mutex};
