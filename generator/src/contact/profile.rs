@@ -52,16 +52,20 @@
 //! contact sits 6.05 mm on the field side of the nominal circle on all three (rolling radius
 //! 0.42985 m default, 0.42983 m fitted and digitised).
 //!
-//! **Why the fitted wheel is not the default.** Its R89.8 hollow runs nearly conformal with the
-//! rail's R80 shoulder from about 7 mm of lateral shift (as the real LMA wheel on CHN60 does),
-//! and the gap then has shallow double minima that the contact search's two-patch rule (the
-//! deepest minimum and the deepest other one behind a 5 um barrier) does not handle: with it
-//! as the default, the energy test (`vehicle_energy`, creep off, 108 J disturbance) drifts by
-//! 44 J (117 J through the normal forces alone) instead of 0.08 J; tables and direct search
-//! differ by 96 % of the force at y = 7.13 mm (`contact_tables`); the force at constant
-//! overlap steps by up to 54 % over 1 um (`contact_forces`). The digitised wheel behaves the
-//! same way (a 143 % step at 9.85 mm). The switch is one line in
-//! [`super::ContactConfig::default`] once the search treats a conformal contact as one patch.
+//! **Why the fitted wheel is not the default.** With it, the contact model loses properties
+//! its tests require: the energy test (`vehicle_energy`: creep off, car body displaced 10 mm
+//! laterally, 10 mm vertically and 5 mrad in roll, 108 J) drifts by 44 J with the tables (117 J
+//! through the normal forces alone) and 10.3 J with the direct search (19 J normal forces
+//! alone), against 0.08 J and 0.06 J with the default wheel; tables and direct search differ by
+//! 96 % of the force at y = 7.13 mm (`contact_tables`); the force at constant overlap steps by up
+//! to 54 % over 1 um beyond 6.5 mm (`contact_forces`). Part of it is the R89.8 hollow, nearly
+//! conformal with the rail's R80 shoulder from about 7 mm of shift (as the real LMA wheel on
+//! CHN60 is), where the gap has shallow double minima that the two-patch rule (the deepest
+//! minimum and the deepest other one behind a 5 um barrier) does not resolve; the digitised
+//! wheel behaves the same way (a 143 % step at 9.85 mm). Whether the wheelsets of the energy
+//! test reach that band was not measured; the direct search's drift is a quarter of the
+//! tables', so the tables add to it. The cause is not established. The switch is one line in
+//! [`super::ContactConfig::default`] once the contact model conserves energy with this wheel.
 use std::path::Path;
 
 use super::ContactError;
