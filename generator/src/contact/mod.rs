@@ -67,22 +67,27 @@
 //! two-point contact carries the load across the tread-to-hollow jump (6.8 mm) and the
 //! root-to-face jump. The normal force is conservative to 1e-4 (work around a closed loop on the
 //! flange over the sum of |work|); exactly conservative it is not, because the contact angle,
-//! `G(R)` and the table candidates vary with the pose.
+//! `G(R)` and the table candidates vary with the pose. The wheel fitted to the digitised LMA
+//! profile ([`profile::WheelProfile::lma_fitted`]) keeps this continuity only up to 6.5 mm
+//! (at most 0.1 % per step); beyond, its nearly conformal hollow gives steps of up to 54 %
+//! (see the `profile` module doc for why it is not the default yet).
 //!
 //! ## Note on PARAMETERS.md 3.4
 //!
-//! The contact-geometry table of PARAMETERS.md 3.4 (centred contact angle 2.77 deg, equivalent
-//! conicity 0.061, contact 6.3 mm towards the flange) is reproduced to three digits by this code
-//! with the digitised profiles **only if the rails lean outwards** (cant -1:40); with the rails
-//! canted 1:40 towards the track centre (as specified) the same profiles give 1.43 deg, an
-//! equivalent conicity of 0.026 at 1 mm and 0.037 at 3 mm, and flange contact (> 25 deg) from
-//! 9 mm (test `contact_geometry`).
+//! The earlier contact-geometry table of PARAMETERS.md 3.4 (centred contact angle 2.77 deg,
+//! conicity 0.061 as `Δr/(2y)` at 3 mm, contact 6.3 mm towards the flange) is reproduced to three
+//! digits by this code with the digitised profiles **only if the rails lean outwards** (cant
+//! -1:40); with the rails canted 1:40 towards the track centre (as specified) the same profiles
+//! give 1.43 deg, `Δr/(2y)` of 0.025 at 1 mm and 0.037 at 3 mm (EN 15302 integral method: 0.025
+//! and 0.033, see [`conicity`]), and flange contact (> 25 deg) from 9 mm (test
+//! `contact_geometry`).
 // Negated comparisons are deliberate: they send NaN down the safe branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 use std::sync::{Arc, Mutex};
 
 use crate::wheel_rail::{ContactPatch, RailState, Side, WheelRail, WheelResult, WheelsetState};
 
+pub mod conicity;
 pub mod creep;
 pub mod geometry;
 pub mod normal;
