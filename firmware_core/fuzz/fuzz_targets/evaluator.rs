@@ -39,6 +39,7 @@ fuzz_target!(|data: &[u8]| {
             rate_hz: ranged(c, 2, 50.0, 1000.0),
             lsb_mps2: 10f64.powf(ranged(c, 4, -6.0, -1.0)),
             full_scale_counts: 1 + (u32::from_le_bytes([c[6], c[7], c[8], 0]) % (1 << 23)) as i32,
+            saturation_counts: 1 + (u32::from_le_bytes([c[28], c[29], c[30], 0]) % (1 << 23)) as i32,
             mode,
             bridges: [BridgeSpec {
                 freq_hz: ranged(c, 10, 0.5, 5.0),
@@ -54,6 +55,7 @@ fuzz_target!(|data: &[u8]| {
                 stuck_s: ranged(c, 22, 0.0, 10.0),
                 offset_limit_mps2: ranged(c, 24, 0.01, 1.0),
                 offset_tau_s: ranged(c, 26, 1.0, 60.0),
+                fault_hold_s: ranged(c, 32, 0.0, 30.0),
             },
         }
     } else {
@@ -61,6 +63,7 @@ fuzz_target!(|data: &[u8]| {
             rate_hz: f64_at(c, 1),
             lsb_mps2: f64_at(c, 9),
             full_scale_counts: i32::from_le_bytes([c[17], c[18], c[19], c[20]]),
+            saturation_counts: i32::from_le_bytes([c[18], c[19], c[20], c[21]]),
             mode,
             bridges: [BridgeSpec {
                 freq_hz: f64_at(c, 21),
@@ -76,6 +79,7 @@ fuzz_target!(|data: &[u8]| {
                 stuck_s: f64::from(c[62]) / 8.0,
                 offset_limit_mps2: 0.2,
                 offset_tau_s: f64::from(c[63]),
+                fault_hold_s: f64::from(c[60]) / 4.0,
             },
         }
     };
