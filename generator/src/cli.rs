@@ -19,6 +19,7 @@ use crate::spectra::{self, Ims};
 mod assess;
 mod campaign;
 mod compare;
+mod deck;
 mod decode;
 mod replay;
 mod vehicle_cmds;

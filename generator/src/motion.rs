@@ -1,8 +1,10 @@
 //! Sampled motions shared between modules: the absolute deck motion beneath the track.
 
 /// Absolute motion of the deck (track base) at a constant time step, the input of the rail
-/// oscillators (paper eq. 2-5). Lateral components are always present; vertical and roll
-/// components are zero for the decoupled SDOF bridge and filled by a full bridge model.
+/// oscillators (paper eq. 2-5). Lateral components (girder axis) are always present; the roll
+/// is empty for the paper's pure-lateral SDOF deck and filled for the rail-level deck
+/// ([`crate::bridge::DeckModel`]), the rails then following it by eq. 5
+/// ([`crate::track::rail_base`]).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct DeckMotion {
     /// Time step (s).
@@ -13,9 +15,14 @@ pub struct DeckMotion {
     pub lateral_vel: Vec<f64>,
     /// Absolute lateral acceleration (m/s²).
     pub lateral_acc: Vec<f64>,
+    /// Roll θ_b of the girder (rad, sign of [`crate::track::DeckPose`]); empty: no roll.
+    pub roll: Vec<f64>,
+    /// Roll rate (rad/s), as long as `roll`.
+    pub roll_vel: Vec<f64>,
 }
 
-/// Deck values at one instant: lateral displacement, velocity, acceleration.
+/// Deck values at one instant: lateral displacement, velocity, acceleration, roll and roll
+/// rate.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct DeckSample {
     /// Lateral displacement (m).
@@ -24,6 +31,10 @@ pub struct DeckSample {
     pub vy: f64,
     /// Lateral acceleration (m/s²).
     pub ay: f64,
+    /// Roll (rad).
+    pub theta: f64,
+    /// Roll rate (rad/s).
+    pub vtheta: f64,
 }
 
 impl DeckMotion {
@@ -33,7 +44,8 @@ impl DeckMotion {
     }
 
     /// Linear interpolation at time `t` (s); zero before the start, the last value held after
-    /// the end for displacement, zero velocity and acceleration after the end.
+    /// the end for displacement and roll, zero rates and acceleration after the end. Without
+    /// roll samples the roll is exactly zero (the lateral values do not depend on it).
     #[inline]
     pub fn at(&self, t: f64) -> DeckSample {
         let n = self.lateral.len();
@@ -46,16 +58,23 @@ impl DeckMotion {
         if i + 1 >= n {
             return DeckSample {
                 y: self.lateral[n - 1],
-                vy: 0.0,
-                ay: 0.0,
+                theta: self.roll.last().copied().unwrap_or(0.0),
+                ..DeckSample::default()
             };
         }
         let w = x - i as f64;
         let lerp = |v: &[f64]| v[i] + w * (v[i + 1] - v[i]);
+        let (theta, vtheta) = if self.roll.len() == n && self.roll_vel.len() == n {
+            (lerp(&self.roll), lerp(&self.roll_vel))
+        } else {
+            (0.0, 0.0)
+        };
         DeckSample {
             y: lerp(&self.lateral),
             vy: lerp(&self.lateral_vel),
             ay: lerp(&self.lateral_acc),
+            theta,
+            vtheta,
         }
     }
 }
@@ -71,6 +90,7 @@ mod tests {
             lateral: vec![0.0, 1.0, 3.0],
             lateral_vel: vec![10.0, 20.0, 0.0],
             lateral_acc: vec![0.0, 0.0, 0.0],
+            ..DeckMotion::default()
         };
         let s = m.at(0.15);
         assert!((s.y - 2.0).abs() < 1e-12);
@@ -78,5 +98,17 @@ mod tests {
         assert_eq!(m.at(5.0).y, 3.0);
         assert_eq!(m.at(-1.0).y, 0.0);
         assert!((m.duration() - 0.2).abs() < 1e-12);
+        assert_eq!((s.theta, s.vtheta), (0.0, 0.0));
+        let r = DeckMotion {
+            roll: vec![0.0, -2e-3, 4e-3],
+            roll_vel: vec![0.0, 1e-2, 0.0],
+            ..m.clone()
+        };
+        let s = r.at(0.15);
+        assert!((s.theta - 1e-3).abs() < 1e-15);
+        assert!((s.vtheta - 5e-3).abs() < 1e-15);
+        assert_eq!(r.at(5.0).theta, 4e-3);
+        // the roll does not change the lateral values
+        assert_eq!((r.at(0.15).y, r.at(0.15).vy), (m.at(0.15).y, m.at(0.15).vy));
     }
 }

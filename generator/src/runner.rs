@@ -3,7 +3,7 @@
 //! progress, reports, plots and baked tables.
 
 use crate::bake::{self, BakedTable, TableHeader};
-use crate::bridge::{deck_motion, ims16, Sdof};
+use crate::bridge::{ims16, table1_deck_motion, DeckModel, Sdof, DEFAULT_RAIL_HEIGHT};
 use crate::campaign::{self, all_pairs, PairKey, PairModel, PairResult, ReduceSettings, Shard};
 use crate::checkpoint::{read_entries, CheckpointError};
 use crate::contact::{ContactConfig, NonlinearContact};
@@ -62,6 +62,14 @@ pub struct CampaignSettings {
     pub criterion: f64,
     /// Reduction (fit of record, bootstrap).
     pub reduce: ReduceSettings,
+    /// Deck motion imposed on the track (not written for the paper's girder deck, so that its
+    /// settings and checkpoint key are those of a campaign without this field).
+    #[serde(default, skip_serializing_if = "DeckModel::is_girder")]
+    pub deck_model: DeckModel,
+    /// Rail top above the pier top (m) for [`DeckModel::RailLevel`] (none: the default
+    /// [`crate::bridge::DEFAULT_RAIL_HEIGHT`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rail_height: Option<f64>,
 }
 
 impl Default for CampaignSettings {
@@ -83,6 +91,8 @@ impl Default for CampaignSettings {
             tail: 2.0,
             criterion: 0.028,
             reduce: ReduceSettings::default(),
+            deck_model: DeckModel::Girder,
+            rail_height: None,
         }
     }
 }
@@ -235,7 +245,31 @@ pub fn prepare_inputs(s: &CampaignSettings, shard: Shard) -> Result<Inputs, RunE
     let vehicle = load_vehicle(&s.vehicle)?;
     let contact = NonlinearContact::new(&ContactConfig::default())
         .map_err(|e| RunError::Contact(e.to_string()))?;
-    let track = TrackParams::default();
+    let track = match s.deck_model {
+        DeckModel::Girder => TrackParams::default(),
+        DeckModel::RailLevel => {
+            let h_r = s.rail_height.unwrap_or(DEFAULT_RAIL_HEIGHT);
+            if !(h_r.is_finite() && h_r >= 0.0) {
+                return Err(RunError::Invalid(format!(
+                    "rail height {h_r} m must be finite and not negative"
+                )));
+            }
+            for &f in &s.freqs {
+                if crate::bridge::BridgeProperties::table1()
+                    .height_for_frequency(f)
+                    .is_none()
+                {
+                    return Err(RunError::Invalid(format!(
+                        "the rail-level deck needs a Table 1 pier height for {f} Hz; none in 0.5..500 m"
+                    )));
+                }
+            }
+            TrackParams {
+                h_r,
+                ..TrackParams::default()
+            }
+        }
+    };
     let irregularity = s.irregularity.map(|irr| {
         let longest = records.iter().map(|r| r.duration()).fold(0.0, f64::max) + s.tail;
         Arc::new(TrackIrregularity::synthesise(
@@ -284,6 +318,7 @@ pub struct RealModel<'a> {
     freqs: &'a [f64],
     zeta: f64,
     prepared: &'a Prepared<'a, NonlinearContact>,
+    deck_model: DeckModel,
     sim: SimConfig,
     criterion: f64,
 }
@@ -303,7 +338,9 @@ impl PairModel for RealModel<'_> {
         let r = &self.records[k.record as usize];
         let sdof = Sdof::from_frequency(self.freqs[k.freq as usize], self.zeta);
         let acc: Vec<f64> = r.acc.iter().map(|a| a * pga).collect();
-        let deck = deck_motion(&sdof, &acc, r.dt);
+        // every frequency was checked to have a pier height in `prepare_inputs`
+        let deck = table1_deck_motion(self.deck_model, &sdof, &acc, r.dt)
+            .expect("pier height checked in prepare_inputs");
         let res = self.prepared.run(Some(&deck), &self.sim);
         let diverged = matches!(res.outcome, crate::vehicle::Outcome::Diverged { .. });
         // a diverged run counts as a derailment (flagged in the outputs): the vehicle left its
@@ -372,6 +409,7 @@ pub fn run_shard(
         freqs: &s.freqs,
         zeta: s.bridge_damping,
         prepared: &prepared,
+        deck_model: s.deck_model,
         sim,
         criterion: s.criterion,
     };

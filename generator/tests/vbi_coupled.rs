@@ -128,6 +128,7 @@ fn bridge_substeps_do_not_change_the_answer() {
         let st = excitation_stats(
             cmp.vbi.histories.as_ref().unwrap(),
             &cmp.sdof_deck,
+            &cmp.rail_deck,
             &track(),
         );
         (st[0].peak_rel_vbi, cmp.vbi.max_lift)
@@ -166,6 +167,7 @@ fn northridge_excitation_close_to_sdof_on_a_reduced_bridge() {
     let st = excitation_stats(
         cmp.vbi.histories.as_ref().unwrap(),
         &cmp.sdof_deck,
+        &cmp.rail_deck,
         &track(),
     );
     for s in &st {
@@ -175,6 +177,15 @@ fn northridge_excitation_close_to_sdof_on_a_reduced_bridge() {
         let r_rail = s.peak_rel_vbi / s.peak_rel_sdof;
         assert!((0.85..1.15).contains(&r_axis), "{s:?}");
         assert!(r_rail > r_axis && r_rail < 1.35, "{s:?}");
+        // The rail-level SDOF deck carries that lever arm: its peak at rail level is within
+        // 15 % of the coupled one, and its roll of the same order as the FE pier top's.
+        let r_level = s.peak_rel_vbi / s.peak_rel_rail;
+        assert!((0.85..1.15).contains(&r_level), "{s:?}");
+        assert!(s.peak_rel_rail > s.peak_rel_sdof, "{s:?}");
+        assert!(
+            (0.5..2.0).contains(&(s.peak_roll_rail / s.peak_roll)),
+            "{s:?}"
+        );
         assert!(s.peak_vertical < 2e-3 && s.peak_roll < 3e-3, "{s:?}");
     }
     // Neither method derails here, and their lifts are of the same order.
@@ -194,6 +205,7 @@ fn st_print(
     excitation_stats(
         cmp.vbi.histories.as_ref().unwrap(),
         &cmp.sdof_deck,
+        &cmp.rail_deck,
         &track(),
     )
 }
@@ -213,8 +225,22 @@ fn lift_table_marks_derailment_by_the_28_mm_criterion() {
         wheelset: 0,
         side: Side::Left,
     };
+    let sim = |lift: f64| SimResult {
+        outcome: Outcome::Completed,
+        max_lift: lift,
+        max_lift_wheel: wheel,
+        max_lift_time: 1.0,
+        mechanism: Mechanism::RockingLift,
+        max_stopper_force: 0.0,
+        max_car_y_rel: 0.0,
+        steps: 1,
+        time: 1.0,
+        histories: None,
+    };
     let row = |sdof_lift: f64, vbi_lift: f64| Comparison {
         pga: 5.0,
+        rail: sim(0.03),
+        rail_deck: Default::default(),
         sdof: SimResult {
             outcome: Outcome::Completed,
             max_lift: sdof_lift,
@@ -246,6 +272,6 @@ fn lift_table_marks_derailment_by_the_28_mm_criterion() {
     let line = text.lines().nth(1).unwrap();
     assert_eq!(
         line,
-        "5.000,28.1000,completed,true,27.9000,2,completed,false,1.0000,27.9000"
+        "5.000,28.1000,completed,true,27.9000,2,completed,false,1.0000,27.9000,30.0000,completed,true"
     );
 }

@@ -58,6 +58,7 @@ fn a_runaway_deck_is_a_recorded_divergence() {
         lateral: y,
         lateral_vel: v,
         lateral_acc: vec![0.0; n],
+        ..DeckMotion::default()
     };
     let cfg = SimConfig {
         stop_at_lift: None,

@@ -7,6 +7,7 @@ pub mod fem;
 pub mod sdof;
 
 pub use sdof::{
-    deck_motion, deck_motion_with_baseline, ims16, relative_response, BridgeProperties, Equivalent,
-    Ims16, Sdof, SdofError,
+    deck_motion, deck_motion_of, deck_motion_with_baseline, ims16, pier_top_slope,
+    relative_response, table1_deck_motion, BridgeProperties, DeckModel, Equivalent, Ims16, Sdof,
+    SdofError, DEFAULT_RAIL_HEIGHT,
 };

@@ -13,6 +13,21 @@
 //! v_g, y_g cumulative trapezoids of a_g from rest (no baseline correction, the policy of
 //! [`crate::spectra`]).
 //!
+//! # The deck at rail level ([`DeckModel::RailLevel`])
+//! The SDOF's single coordinate is the pier-top displacement u; the pier's deflected shape
+//! behind its stiffness k_eq = 3EI/h³ is the static shape of a cantilever under a tip load,
+//! ψ(ξ) = (3ξ² − ξ³)/2 (ξ = z/h, ψ(1) = 1), for which Rayleigh's quotient gives exactly that
+//! stiffness. Its mass participation is ∫ψ² dξ = 33/140 = 0.236 (what the consistent mass of
+//! [`crate::bridge::fem`] reproduces); the decoupled method's 0.3 is the code's conservative
+//! round-up of the pier mass, not another shape (a power shape ξⁿ would need n = 7/6, whose
+//! curvature energy diverges at the base). The same shape gives the pier-top slope ψ'(h) = 3/(2h) per unit
+//! top displacement, and the twin bearings pass that rotation to the girder. The girder then
+//! rolls by θ_b = −3u/(2h) (right-handed about the direction of travel, y left, z up: a
+//! positive θ_b moves points above the axis to the right, [`crate::track::rail_base`]), so a
+//! rail H_r above the pier top moves laterally by u(1 + 3H_r/(2h)) relative to the ground and
+//! the rails rise and fall by ∓L_r θ_b. The ground does not rotate, so θ_b follows the relative
+//! displacement u alone. [`DeckModel::Girder`] is the paper's pure-lateral deck (θ_b = 0).
+//!
 //! The ground-frame alternative (rails based on u, u' and an inertial load −m a_g on every
 //! body) is what [`relative_response`] returns the input for; it is equivalent, see the test
 //! `absolute_frame_agrees_with_direct_integration` in `tests/foundations_bridge.rs`.
@@ -43,6 +58,47 @@ pub enum SdofError {
         /// The value given.
         value: f64,
     },
+}
+
+/// Which deck motion the decoupled method imposes on the track (see the module docs).
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum DeckModel {
+    /// The paper's pure-lateral SDOF: the girder translates, no roll.
+    #[default]
+    Girder,
+    /// The girder also rolls with the pier top, θ_b = −3u/(2h): the rails H_r above it move
+    /// laterally by u(1 + 3H_r/(2h)) and vertically by ±L_r θ_b (eq. 5).
+    RailLevel,
+}
+
+impl DeckModel {
+    /// True for [`DeckModel::Girder`] (to skip serialising the default).
+    pub fn is_girder(&self) -> bool {
+        *self == DeckModel::Girder
+    }
+}
+
+/// Height of the rail top above the pier top (girder axis at the bearings) used with
+/// [`DeckModel::RailLevel`] (m): 1.8 m, the coupled check's default **(assumption**: a box
+/// girder about 3 m deep on its bearings, with its slab, ballastless track and rail; not
+/// sourced**)**.
+pub const DEFAULT_RAIL_HEIGHT: f64 = 1.8;
+
+/// Pier-top rotation per unit pier-top displacement of the SDOF's shape function, the static
+/// tip-load shape of a cantilever of height `h` (m): ψ'(h) = 3/(2h) (rad/m).
+pub fn pier_top_slope(h: f64) -> f64 {
+    1.5 / h
 }
 
 /// Linear lateral SDOF of the decoupled bridge.
@@ -270,6 +326,46 @@ pub fn deck_motion_with_baseline(
         lateral: yg.iter().zip(&u).map(|(a, b)| a + b).collect(),
         lateral_vel: vg.iter().zip(&du).map(|(a, b)| a + b).collect(),
         lateral_acc,
+        ..DeckMotion::default()
+    }
+}
+
+/// The deck motion of `model` for ground acceleration `acc` (m/s², step `dt` s) on `sdof`
+/// with piers of height `pier_height` (m): [`deck_motion`] for [`DeckModel::Girder`] (the same
+/// samples), plus the roll θ_b = −ψ'(h) u and its rate for [`DeckModel::RailLevel`].
+pub fn deck_motion_of(
+    model: DeckModel,
+    sdof: &Sdof,
+    pier_height: f64,
+    acc: &[f64],
+    dt: f64,
+) -> DeckMotion {
+    let mut d = deck_motion(sdof, acc, dt);
+    if model == DeckModel::RailLevel {
+        let c = -pier_top_slope(pier_height);
+        let (u, du) = relative_response(sdof, acc, dt);
+        d.roll = u.iter().map(|u| c * u).collect();
+        d.roll_vel = du.iter().map(|v| c * v).collect();
+    }
+    d
+}
+
+/// [`deck_motion_of`] for a bridge given by its frequency alone (the campaign's and
+/// `simulate`'s): the pier height is that of the Table 1 bridge with the SDOF's frequency
+/// ([`BridgeProperties::height_for_frequency`]); `None` if no height in 0.5..500 m gives it
+/// (only asked for [`DeckModel::RailLevel`]).
+pub fn table1_deck_motion(
+    model: DeckModel,
+    sdof: &Sdof,
+    acc: &[f64],
+    dt: f64,
+) -> Option<DeckMotion> {
+    match model {
+        DeckModel::Girder => Some(deck_motion(sdof, acc, dt)),
+        DeckModel::RailLevel => {
+            let h = BridgeProperties::table1().height_for_frequency(sdof.freq_hz)?;
+            Some(deck_motion_of(model, sdof, h, acc, dt))
+        }
     }
 }
 

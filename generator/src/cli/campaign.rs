@@ -58,6 +58,9 @@ pub struct CampaignArgs {
     /// Components of each record.
     #[arg(long, value_enum, default_value_t = Components::First)]
     pub components: Components,
+    /// Deck model (--deck-model, --rail-height).
+    #[command(flatten)]
+    pub deck: super::deck::DeckArgs,
     /// Bridge frequencies (Hz): `start:stop:step` or a comma list.
     #[arg(long, default_value = "0.5:5.0:0.25")]
     pub freqs: String,
@@ -231,6 +234,8 @@ impl CampaignArgs {
                 n_boot: self.bootstrap,
                 ..Default::default()
             },
+            deck_model: self.deck.deck_model,
+            rail_height: self.deck.rail_height()?,
         })
     }
 }

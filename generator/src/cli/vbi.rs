@@ -24,7 +24,8 @@ use crate::vehicle::{default_contact, Prepared, Vehicle};
     after_help = "Example:\n  generator vbi-check --pga 1,2,3,4 --out vbi-check\n  \
 generator vbi-check --spans 8 --cars 2 --duration 5 --pga 3\n\n\
 Runs the 8-car train at 300 km/h over the finite-element viaduct under the record (lateral, \
-uniform at the pier bases), and one car on the decoupled SDOF deck of the same pier height; \
+uniform at the pier bases), and one car on the decoupled SDOF deck of the same pier height, \
+once on the girder deck and once on the rail-level deck (rolling with the pier top); \
 writes lifts.csv/svg and, per PGA, the track excitation beneath the front and rear wheelsets of \
 the first and last car (excitation_pga<P>.csv/svg), and prints the differences."
 )]
@@ -121,16 +122,16 @@ pub fn run(a: VbiCheckArgs) -> Result<(), CliError> {
     );
     let _ = writeln!(
         text,
-        "PGA   wheelset   peak|Y_d-y_g| FE mm  (girder axis mm)  SDOF mm  ratio  rms(diff)/rms(SDOF)  peak Z_b mm  peak roll mrad"
+        "PGA   wheelset   peak|Y_d-y_g| FE mm  (girder axis mm)  SDOF girder mm  ratio  rms(diff)/rms  | SDOF rail mm  ratio  rms(diff)/rms  | peak Z_b mm  peak roll FE mrad  SDOF rail mrad"
     );
     for r in rows {
         let (c, secs) = r?;
         let h = c.vbi.histories.as_ref().expect("recorded");
-        let st = excitation_stats(h, &c.sdof_deck, &track);
+        let st = excitation_stats(h, &c.sdof_deck, &c.rail_deck, &track);
         for s in &st {
             let _ = writeln!(
                 text,
-                "{:<5} car{} ws{}   {:>8.3}            ({:>7.3})        {:>7.3}  {:>5.3}  {:>6.3}               {:>6.3}       {:>6.3}",
+                "{:<5} car{} ws{}   {:>8.3}            ({:>7.3})        {:>7.3}  {:>5.3}  {:>6.3}         | {:>7.3}  {:>5.3}  {:>6.3}         | {:>6.3}       {:>6.3}            {:>6.3}",
                 c.pga,
                 s.car + 1,
                 s.wheelset + 1,
@@ -139,14 +140,19 @@ pub fn run(a: VbiCheckArgs) -> Result<(), CliError> {
                 s.peak_rel_sdof * 1e3,
                 s.peak_rel_vbi / s.peak_rel_sdof,
                 s.rms_diff_ratio,
+                s.peak_rel_rail * 1e3,
+                s.peak_rel_vbi / s.peak_rel_rail,
+                s.rms_diff_ratio_rail,
                 s.peak_vertical * 1e3,
-                s.peak_roll * 1e3
+                s.peak_roll * 1e3,
+                s.peak_roll_rail * 1e3
             );
         }
         let _ = writeln!(
             text,
-            "      max wheel lift: SDOF {:.3} mm, coupled {:.3} mm (car {}), coupled run {:.1} s wall",
+            "      max wheel lift: SDOF girder {:.3} mm, SDOF rail level {:.3} mm, coupled {:.3} mm (car {}), coupled run {:.1} s wall",
             c.sdof.max_lift * 1e3,
+            c.rail.max_lift * 1e3,
             c.vbi.max_lift * 1e3,
             c.vbi.max_lift_car + 1,
             secs
@@ -154,9 +160,21 @@ pub fn run(a: VbiCheckArgs) -> Result<(), CliError> {
         let stem = format!("excitation_pga{}", c.pga);
         let csv = a.out.join(format!("{stem}.csv"));
         let f = std::fs::File::create(&csv).map_err(write_err(&csv))?;
-        write_excitation_csv(std::io::BufWriter::new(f), h, &c.sdof_deck, &track)
-            .map_err(write_err(&csv))?;
-        plot_excitation(&a.out.join(format!("{stem}.svg")), h, &c.sdof_deck, &track)?;
+        write_excitation_csv(
+            std::io::BufWriter::new(f),
+            h,
+            &c.sdof_deck,
+            &c.rail_deck,
+            &track,
+        )
+        .map_err(write_err(&csv))?;
+        plot_excitation(
+            &a.out.join(format!("{stem}.svg")),
+            h,
+            &c.sdof_deck,
+            &c.rail_deck,
+            &track,
+        )?;
         done.push(c);
     }
     let lifts = a.out.join("lifts.csv");

@@ -37,6 +37,9 @@ pub struct SimulateArgs {
     /// The ground motion, its scaling (--pga) and the bridge (--bridge-freq, --bridge-zeta).
     #[command(flatten)]
     pub record: RecordArgs,
+    /// Deck model (--deck-model, --rail-height).
+    #[command(flatten)]
+    pub deck: super::deck::DeckArgs,
     /// Train speed (km/h).
     #[arg(long, default_value_t = 300.0)]
     pub speed: f64,
@@ -60,14 +63,29 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
     let pga = a.record.pga()?;
     let sdof = a.record.bridge()?;
     let (r, scale) = super::load_scaled(&source, pga)?;
-    let deck = match &sdof {
-        Some(b) => bridge::deck_motion(b, &r.acc, r.dt),
-        None => bridge::deck_motion(&bridge::Sdof::from_frequency(1e3, 0.05), &r.acc, r.dt),
+    let track = a.deck.track()?;
+    let deck = match (&sdof, a.deck.deck_model) {
+        (Some(b), model) => {
+            bridge::table1_deck_motion(model, b, &r.acc, r.dt).ok_or_else(|| {
+                CliError::Run(crate::runner::RunError::Invalid(format!(
+                "--deck-model rail-level needs a Table 1 pier height for {} Hz; none in 0.5..500 m",
+                b.freq_hz
+            )))
+            })?
+        }
+        (None, bridge::DeckModel::Girder) => {
+            bridge::deck_motion(&bridge::Sdof::from_frequency(1e3, 0.05), &r.acc, r.dt)
+        }
+        (None, bridge::DeckModel::RailLevel) => {
+            return Err(CliError::Run(crate::runner::RunError::Invalid(
+                "--deck-model rail-level needs a bridge (--bridge-freq)".into(),
+            )))
+        }
     };
     let v = vehicle(&a.vehicle)?;
     let c = contact()?;
     let speed = a.speed / 3.6;
-    let prepared = Prepared::new(&v, &TrackParams::default(), &c, speed).map_err(vehicle_err)?;
+    let prepared = Prepared::new(&v, &track, &c, speed).map_err(vehicle_err)?;
     let irr = a.irregularity.then(|| {
         Arc::new(TrackIrregularity::synthesise(
             &IrregularitySettings {

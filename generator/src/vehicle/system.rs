@@ -3,7 +3,8 @@
 //! `M q'' = Q_gravity - sum_e F_e G_e + Q_contact(q, q', t)` for the 31 vehicle coordinates and
 //! `M_r q_r'' = F_rw - C_r (q_r' - Y_d') - K_r (q_r - Y_d)` for each rail coordinate (rail head
 //! moving with its wheel, based on the deck beneath it, [`crate::track`]). All wheels see the
-//! same deck motion (decoupled method). The suspension is evaluated element by element; the
+//! same deck motion (decoupled method), mapped to each rail by eq. 5 (a rolling deck moves the
+//! rails H_r above it laterally and L_r beside it vertically). The suspension is evaluated element by element; the
 //! eight wheels' contacts together ([`WheelRail::evaluate_wheels`], which lets a model overlap
 //! their independent computations), their forces then summed wheel by wheel in a fixed order;
 //! nothing is allocated.
@@ -147,6 +148,8 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
                 DeckPose {
                     y: smp.y,
                     vy: smp.vy,
+                    theta: smp.theta,
+                    vtheta: smp.vtheta,
                     ..DeckPose::default()
                 }
             }
