@@ -59,6 +59,16 @@
 //! cars at different positions, whereas the SDOF method runs one car; the lift grows steeply with
 //! amplitude there (stopper, flange), so 15 % more excitation gives several times the lift.
 //!
+//! # Measured: the rail-level deck (`vbi-check --pga 3,4.5,6 --cars 2`, five records)
+//! With the girder rolling by the SDOF's pier-top slope, θ_b = −3u/(2h)
+//! ([`crate::bridge::DeckModel::RailLevel`]), the decoupled roll is 0.87-0.98 of the FE pier
+//! top's and the peak rail excitation FE / SDOF drops from 1.16-1.35 (girder deck) to
+//! 1.02-1.19, RMS of the difference from 0.23-0.31 to 0.12-0.22 of the SDOF motion (FEMA nos.
+//! 1, 2, 7, 14, 17, first components, first 20 s, 60 spans, h = 20 m, default crh380a). Of the
+//! 15 cases the coupled train derails (lift ≥ 28 mm) in 4; the rail-level deck derails in the
+//! same 4 and no other, the girder deck in 2 of them (22.2 and 24.0 mm where the coupled run
+//! lifts 60.1 and 48.7 mm).
+//!
 //! Cost (`cargo bench -p generator --bench vbi`, shared 2-core machine): 1 s of the 60-span,
 //! 8-car coupled run 1.20 s wall (bridge step 1 ms: one Newmark step 0.81 ms, n = 4 284,
 //! half-bandwidth 32); with the bridge stepped every 1e-4 s, 8.8 s wall per simulated second;
