@@ -8,10 +8,11 @@ use clap::Args;
 /// The deck model of a decoupled run.
 #[derive(Debug, Clone, Args)]
 pub struct DeckArgs {
-    /// Deck motion under the track: `girder` (the paper's pure-lateral SDOF) or `rail-level`
-    /// (the girder also rolls with the pier top of the SDOF's cantilever shape, so the rails
-    /// above it move more laterally and rise and fall).
-    #[arg(long, value_enum, default_value_t = DeckModel::Girder)]
+    /// Deck motion under the track: `rail-level` (the girder also rolls with the pier top of
+    /// the SDOF's cantilever shape, so the rails above it move more laterally and rise and
+    /// fall; the default, which `vbi-check` finds closer to the coupled train-bridge model) or
+    /// `girder` (the paper's pure-lateral SDOF).
+    #[arg(long, value_enum, default_value_t = DeckModel::RailLevel)]
     pub deck_model: DeckModel,
     /// Rail top above the pier top (m) for `--deck-model rail-level` [default: 1.8].
     #[arg(long)]
