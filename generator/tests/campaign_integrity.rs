@@ -119,7 +119,13 @@ fn edited_checkpoints_are_refused_on_resume_naming_file_and_line() {
 
     // an edited critical PGA in a line that is still valid JSON
     let mut l = original.clone();
-    l[2] = set_number(&l[2], "\"critical_pga\":", "16.0");
+    // (to a grid value other than the one the line holds)
+    let edited = if l[2].contains("\"critical_pga\":16.0") {
+        "15.0"
+    } else {
+        "16.0"
+    };
+    l[2] = set_number(&l[2], "\"critical_pga\":", edited);
     write_lines(&ck, &l);
     let (code, err) = campaign(&a);
     assert_eq!(code, Some(1), "{err}");

@@ -27,11 +27,13 @@ fn max_wheel_lift_grows_with_amplitude_and_reaches_28_mm() {
     let p = Prepared::new(&v, &TrackParams::default(), &c, 300.0 / 3.6).unwrap();
     // Deck acceleration amplitudes (m/s²) per frequency; the last one of each list derails.
     // At 0.7 Hz, near the car body's rocking mode, the car rocks off at 4 m/s² (with the
-    // gravitational stiffness and the anti-roll bar; 8 m/s² without either).
+    // gravitational stiffness and the anti-roll bar; 8 m/s² without either), at 2 Hz at
+    // 8 m/s² (12 m/s² without); at 4 Hz the anti-roll bar holds the rocking to 15 mm at
+    // 80 m/s², which derailed the car without it, and 150 m/s² derails it.
     let cases: [(f64, &[f64]); 3] = [
         (0.7, &[1.0, 2.0, 4.0]),
-        (2.0, &[2.0, 4.0, 8.0, 12.0]),
-        (4.0, &[8.0, 20.0, 50.0, 80.0]),
+        (2.0, &[2.0, 4.0, 8.0]),
+        (4.0, &[8.0, 20.0, 50.0, 80.0, 150.0]),
     ];
     for (f, accs) in cases {
         let mut last = 0.0;

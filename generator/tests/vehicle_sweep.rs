@@ -65,10 +65,14 @@ fn check_sweep_against_closed_form(a: f64, stopper_closed: bool) {
     }
     let (f0, _) = sway_roll_response_peak(&v, r0, stopper_closed, gravity);
     let r = sweep_around(&p, a, f0, 0.25);
+    assert!(r.points.iter().all(|p| !p.derailed));
+    // the stoppers as expected within 10 % of the closed-form peak (further off, a smaller
+    // response may leave a closed-stopper case inside the gap)
     assert!(r
         .points
         .iter()
-        .all(|p| p.stopper_engaged == stopper_closed && !p.derailed));
+        .filter(|p| (p.frequency / f0 - 1.0).abs() <= 0.10)
+        .all(|p| p.stopper_engaged == stopper_closed));
     assert!(
         (r.peak_frequency / f0 - 1.0).abs() < 0.10,
         "peak {} Hz, closed form {f0} Hz",
@@ -79,11 +83,35 @@ fn check_sweep_against_closed_form(a: f64, stopper_closed: bool) {
     assert!(r.peak_frequency > first && r.peak_frequency < last);
 }
 
-/// At 3 m/s² the quasi-static sway alone (`m a / 4 k_ys` = 0.2 m) closes the 40 mm stopper gap:
-/// the car rolls about the stoppers.
+/// At 1 m/s² the quasi-static sway alone (`m a / 4 k_ys` = 69 mm) closes the 40 mm stopper gap
+/// near the sway resonance but not over the whole cycle further up: a gap-stiffened oscillator,
+/// whose response peak lies between the two linear limits, the closed-form damped peaks with the
+/// stoppers open and closed. (An amplitude that keeps the stoppers closed over the whole band
+/// derails this car: at 1.5 m/s² it rocks off at 0.52-0.54 Hz, at 3 m/s² from 0.34 to 0.64 Hz,
+/// so the closed-stopper linearisation is checked on the model's matrices instead, in
+/// `vehicle_statics`.)
 #[test]
-fn sweep_peak_with_the_stoppers_closed_is_the_roll_about_the_stopper() {
-    check_sweep_against_closed_form(3.0, true);
+fn sweep_peak_with_the_stoppers_engaging_lies_between_the_open_and_closed_limits() {
+    let v = Vehicle::default_set();
+    let c = contact();
+    let r0 = c.nominal_radius();
+    let p = Prepared::new(&v, &TrackParams::default(), &c, 300.0 / 3.6).unwrap();
+    let gravity = model_has_gravitational_roll_stiffness(&v, &p);
+    let (f_open, _) = sway_roll_response_peak(&v, r0, false, gravity);
+    let (f_closed, _) = sway_roll_response_peak(&v, r0, true, gravity);
+    let r = sweep_around(&p, 1.0, 0.5 * (f_open + f_closed), 0.35);
+    assert!(r.points.iter().all(|p| !p.derailed));
+    let at_peak = r
+        .points
+        .iter()
+        .find(|p| p.frequency == r.peak_frequency)
+        .unwrap();
+    assert!(at_peak.stopper_engaged, "the stoppers engage at the peak");
+    assert!(
+        r.peak_frequency > f_open && r.peak_frequency < f_closed,
+        "peak {} Hz between {f_open} and {f_closed} Hz",
+        r.peak_frequency
+    );
 }
 
 /// At 0.2 m/s² the car body moves at most about 25 mm relative to the rails and the stoppers
@@ -125,7 +153,7 @@ fn sweep_command_writes_flags_and_rejects_bad_options() {
         ),
         (
             vec!["sweep", "--freqs", "1:2:0.1", "--amplitude=-1"],
-            "--amplitude -1",
+            "--amplitude` = -1",
         ),
     ] {
         let (ok, _, stderr) = common::generator(&bad);

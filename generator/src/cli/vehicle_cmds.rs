@@ -234,8 +234,9 @@ pub struct SweepArgs {
     /// Vehicle parameter set or JSON file.
     #[arg(long, default_value = "crh380a")]
     pub vehicle: String,
-    /// Lateral rail acceleration amplitude (m/s²).
-    #[arg(long, default_value_t = 3.0)]
+    /// Lateral rail acceleration amplitude (m/s²); at 1 m/s² the default car's stoppers engage
+    /// near its rocking frequency without derailing it.
+    #[arg(long, default_value_t = 1.0)]
     pub amplitude: f64,
     /// Frequencies (Hz): `start:stop:step` or a comma list.
     #[arg(long, default_value = "0.3:1.0:0.02")]
@@ -329,7 +330,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
         );
     }
     let physics = match weight {
-        Some(true) => "with the weight's -m g h roll terms, as in the model",
+        Some(true) => "with the weight's terms (gravitational stiffness), as in the model",
         Some(false) => "without weight terms, as in the model",
         None => "with the weight's -m g h roll terms; the model's car roll stiffness matches neither closed form",
     };
@@ -342,6 +343,19 @@ pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
         closed_peak,
         closed.roll_centres[0]
     );
+    let derailed: Vec<f64> = res
+        .points
+        .iter()
+        .filter(|p| p.derailed)
+        .map(|p| p.frequency)
+        .collect();
+    if let (Some(lo), Some(hi)) = (derailed.first(), derailed.last()) {
+        println!(
+            "derailed at {} of {} frequencies, {lo:.2} to {hi:.2} Hz: the peak below is that of the points that stayed on the rails",
+            derailed.len(),
+            res.points.len()
+        );
+    }
     println!(
         "peak at {:.2} Hz: the vehicle's rocking frequency at {} m/s²; outputs in {}",
         res.peak_frequency,

@@ -39,14 +39,17 @@
 //! dampers) is left out: it lowers the peak of the relative displacement somewhat below the
 //! undamped frequency.
 //!
-//! Measured with `crh380a` (no anti-roll bar; elements without gravitational stiffness) and the
-//! nonlinear contact (test `vehicle_sweep`): at 3 m/s² the stoppers are engaged at every
-//! frequency and the sweep peaks at 0.40 Hz, against the closed-form damped peak 0.403 Hz with
-//! the stoppers closed (undamped 0.431 Hz, roll centre 0.66 m above the rail: the roll about the
-//! stoppers at 0.71 m); at 0.2 m/s² the stoppers stay open and it peaks at 0.38 Hz, against
-//! 0.371 Hz (undamped 0.417 Hz, roll centre 0.22 m). With the weight's terms the same closed
-//! forms give 0.336 and 0.318 Hz; with a 1 MN m/rad anti-roll bar per bogie 0.631 and 0.525 Hz
-//! (0.590 and 0.512 Hz with the weight).
+//! With the gravitational stiffness of the model (`K_g`, docs/METHOD.md) the weight also
+//! enters through the load path of the sheared air springs, `+ (m/2) g (phi + phi_f) s_s / 2`
+//! per bogie with `s_s` the secondary shear, so that the closed form is the model's own.
+//!
+//! Measured with the default `crh380a` and the nonlinear contact (test `vehicle_sweep`): at
+//! 0.2 m/s² the stoppers stay open and the sweep peaks at 0.40 Hz against the closed-form
+//! damped peak 0.395 Hz (undamped 0.446 Hz, roll centre 1.14 m below the rail); with the
+//! stoppers closed the closed form gives 0.577 Hz (undamped 0.584 Hz, roll centre 0.56 m: the
+//! roll about the stoppers). At 1 m/s² the stoppers engage near the resonance and the peak,
+//! 0.52 Hz, lies between the two; at 1.5 m/s² the car rocks off at 0.52-0.54 Hz, at 3 m/s²
+//! from 0.34 to 0.64 Hz.
 //!
 //! **Hunting.** On a rigid, straight, unexcited track, wheelset 0 is displaced laterally by
 //! `disturbance` (3 mm) and released; the run lasts `duration`. The disturbance *decays* when the
@@ -294,8 +297,16 @@ fn bogie_matrices(
         add(&mut k, v.stopper.k, [1.0, -(hst - hc), hst - hp]);
     }
     if gravity {
-        k[1][1] -= 0.5 * m * GRAVITY * (hc - hs);
-        k[2][2] -= (0.5 * m * GRAVITY * (hs - hp)) + mf * GRAVITY * (hf - hp);
+        let ws = 0.5 * m * GRAVITY;
+        k[1][1] -= ws * (hc - hs);
+        k[2][2] -= (ws * (hs - hp)) + mf * GRAVITY * (hf - hp);
+        // the load path through the sheared air springs: + ws (phi + phi_f) s_s / 2
+        let both = [0.0, 1.0, 1.0];
+        for i in 0..3 {
+            for j in 0..3 {
+                k[i][j] += 0.5 * ws * (both[i] * lateral[j] + lateral[i] * both[j]);
+            }
+        }
     }
     (k, c)
 }
@@ -323,30 +334,41 @@ pub fn sway_roll_modes(v: &Vehicle, r0: f64, stopper_closed: bool, gravity: bool
     }
 }
 
-/// Whether the linearised model's car-body roll stiffness includes the weight's
-/// `-m g (h_c - h_s)`: `Some(false)` when it is the elastic closed form `4 k_zs b_s² + 2 k_ar +
-/// 4 k_ys (h_s - h_c)²` within 1 % (suspension elements with fixed lever arms and a constant
-/// weight), `Some(true)` when it is that minus the weight's term, `None` when it is neither (the
-/// model and the closed form disagree). Returns the model's value too (N m/rad).
+/// Whether the linearised model's car body carries the weight's terms: its roll stiffness must
+/// be the elastic closed form `4 k_zs b_s² + 2 k_ar + 4 k_ys (h_s - h_c)²` within 1 % (in the
+/// CG's coordinates the weight's `-m g (h_c - h_s)` and the load path's `+m g (h_c - h_s)`
+/// cancel there), and its lateral-roll coupling is the elastic `4 k_ys (h_c - h_s)` plus
+/// `m g / 2` with the gravitational stiffness (`Some(true)`), or without it (`Some(false)`);
+/// `None` when neither holds (the model and the closed form disagree). Returns the model's
+/// coupling too (N/rad).
 pub fn roll_stiffness_includes_weight<C: WheelRail>(
     v: &Vehicle,
     p: &Prepared<'_, C>,
 ) -> (Option<bool>, f64) {
     let g = &v.geometry;
+    let h = v.car.height - g.secondary_height;
     let elastic = 4.0 * v.secondary.kz * g.secondary_half_span.powi(2)
         + 2.0 * v.anti_roll
-        + 4.0 * v.secondary.ky * (g.secondary_height - v.car.height).powi(2);
-    let weight = v.car.mass * GRAVITY * (v.car.height - g.secondary_height);
-    let k = super::modes::track_matrices(p).k[(dof::CAR_PHI, dof::CAR_PHI)];
-    let close = |x: f64| (k - x).abs() < 0.01 * elastic.abs();
-    let answer = if close(elastic) {
+        + 4.0 * v.secondary.ky * h * h;
+    let coupling = 4.0 * v.secondary.ky * h;
+    let weight = 0.5 * v.car.mass * GRAVITY;
+    let km = super::modes::track_matrices(p).k;
+    let (k, kc) = (
+        km[(dof::CAR_PHI, dof::CAR_PHI)],
+        km[(dof::CAR_Y, dof::CAR_PHI)],
+    );
+    if (k - elastic).abs() >= 0.01 * elastic.abs() {
+        return (None, kc);
+    }
+    let close = |x: f64| (kc - x).abs() < 0.01 * x.abs();
+    let answer = if close(coupling) {
         Some(false)
-    } else if close(elastic - weight) {
+    } else if close(coupling + weight) {
         Some(true)
     } else {
         None
     };
-    (answer, k)
+    (answer, kc)
 }
 
 /// Complex numbers as `(re, im)`.
