@@ -5,7 +5,10 @@
 //! * [`elements`]: suspension elements between attachment points (small rotations): 8 primary
 //!   boxes (x, y, z spring + dampers), 4 secondary (air spring x, y, z + lateral and vertical
 //!   dampers), 4 yaw dampers (Maxwell: damper law in series with a spring, own internal state),
-//!   2 lateral stoppers (gap then spring), anti-roll bars if the set has one.
+//!   2 lateral stoppers (gap then a linear or progressive spring), anti-roll bars if the set has
+//!   one, dampers with a series stiffness where the set gives one.
+//! * the gravitational stiffness of the preloaded vertical springs ([`model::Model::geometric`],
+//!   derived in docs/METHOD.md): the weight's moment as the bodies sway and roll.
 //! * [`model`]: coordinates, masses, gravity, element assembly (47 coordinates: 31 vehicle + 16
 //!   rail).
 //! * [`system`]: the equations of motion for Zhai's method ([`crate::integrate`]).
