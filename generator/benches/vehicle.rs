@@ -79,25 +79,10 @@
 //! and the moments); the next step would be the poses and forces as structure-of-arrays loops
 //! over the wheels for SIMD (estimated 0.1-0.15 µs, not enough alone).
 //!
-//! Build settings and the last bit-exact steps (`perf_check` output unchanged after each; the
-//! FEMA campaign rerun with the final binary reproduced every committed table and report byte
-//! for byte). Idle machine; the wall times are best of 5 of 3 runs with the builds alternated,
-//! measured with the `rtf` example (`cargo run --release -p generator --example rtf`), a binary
-//! that runs only this case:
+//! The build settings and inlining steps that brought the real-time factor to its present
+//! value, with their measurements, are in docs/PERFORMANCE.md, measured with the `rtf` example
+//! (`cargo run --release -p generator --example rtf`, a binary that runs only this case).
 //!
-//! | step | FEMA 1 | real-time factor |
-//! |---|---|---|
-//! | start of the session (no LTO) | 0.401 s | 80 |
-//! | fat LTO, one codegen unit (`[profile.release]`) | 0.362 s | 88 |
-//! | `pose` and `forces_left` always inlined into the wheel passes | 0.346 s | 92.5 |
-//! | stoppers: one elongation each, no zeroed velocity array | 0.339 s | 94.4 |
-//! | `q / m` zipped so that the divisions are vectorised | 0.334 s | 95.6 |
-//! | each wheelset's trigonometry once for both wheels | 0.329 s | 97.2 |
-//! | the same code for the build machine's processor (`target-cpu=native`, AVX-512) | 0.309 s | 103.5 |
-//! | `Element::tension`, `Model::accelerations` always inlined (for the generator binary) | 0.310 s | 103.2 |
-//!
-//! (`target-cpu=x86-64-v3`, AVX2 and FMA: 0.321 s, 99.7; x86-64-v2: no gain over the baseline.
-//! Rust does not fuse or reorder floating-point operations, so all of these give the same bits.)
 //! This bench binary is slower than that example by about 5 % with the same code: it also holds
 //! the simple and constant contacts, and with three instances of the time loop the compiler
 //! inlines differently (`evaluate_wheels` and the suspension loop stay separate functions here;

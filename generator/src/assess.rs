@@ -1,4 +1,4 @@
-//! The designer's check (issue 10): a bridge, a set of design earthquakes or a whole line
+//! The designer's check: a bridge, a set of design earthquakes or a whole line
 //! assessed against a baked fragility table, without any vehicle simulation.
 //!
 //! # Chain

@@ -1,4 +1,4 @@
-//! The designer's check (`generator assess`, issue 10) against hand computations, the
+//! The designer's check (`generator assess`) against hand computations, the
 //! firmware and the bridge module.
 //!
 //! Every test here builds the fragility table it needs explicitly (`test_table`): lognormal
