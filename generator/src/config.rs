@@ -139,6 +139,23 @@ pub fn bridge_freq(name: &'static str, value: f64) -> Result<f64, ConfigError> {
     in_range(name, value, 0.0, MAX_BRIDGE_FREQ_HZ, "Hz")
 }
 
+/// Checks a positive train speed (km/h) of at most [`crate::runner::MAX_SPEED_KMH`].
+pub fn speed_kmh(name: &'static str, value: f64) -> Result<f64, ConfigError> {
+    in_range(
+        name,
+        value,
+        f64::MIN_POSITIVE,
+        crate::runner::MAX_SPEED_KMH,
+        "km/h",
+    )
+}
+
+/// Checks a positive run duration (s) of at most [`crate::runner::MAX_TAIL_S`].
+pub fn duration_s(name: &'static str, value: f64) -> Result<f64, ConfigError> {
+    positive(name, value)?;
+    in_range(name, value, 0.0, crate::runner::MAX_TAIL_S, "s")
+}
+
 /// Checks a damping ratio in [0, 1).
 pub fn damping(name: &'static str, value: f64) -> Result<f64, ConfigError> {
     if (0.0..1.0).contains(&value) {

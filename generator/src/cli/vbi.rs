@@ -70,22 +70,9 @@ pub struct VbiCheckArgs {
 
 /// Runs the check.
 pub fn run(a: VbiCheckArgs) -> Result<(), CliError> {
-    use crate::config::{in_range, pga, positive};
-    in_range(
-        "--speed-kmh",
-        a.speed_kmh,
-        f64::MIN_POSITIVE,
-        crate::runner::MAX_SPEED_KMH,
-        "km/h",
-    )?;
-    positive("--duration", a.duration)?;
-    in_range(
-        "--duration",
-        a.duration,
-        0.0,
-        crate::runner::MAX_TAIL_S,
-        "s",
-    )?;
+    use crate::config::{duration_s, in_range, pga, positive, speed_kmh};
+    speed_kmh("--speed-kmh", a.speed_kmh)?;
+    duration_s("--duration", a.duration)?;
     in_range("--cars", a.cars as f64, 1.0, 64.0, "cars")?;
     in_range(
         "--bridge-substeps",

@@ -32,14 +32,7 @@ fn contact() -> Result<crate::contact::NonlinearContact, CliError> {
 
 /// A train speed flag (km/h) checked: positive, at most the campaign's bound.
 fn speed_kmh(name: &'static str, kmh: f64) -> Result<f64, CliError> {
-    let v = crate::config::in_range(
-        name,
-        kmh,
-        f64::MIN_POSITIVE,
-        crate::runner::MAX_SPEED_KMH,
-        "km/h",
-    )?;
-    Ok(v)
+    Ok(crate::config::speed_kmh(name, kmh)?)
 }
 
 fn vehicle_err(e: crate::vehicle::VehicleError) -> CliError {
@@ -462,14 +455,7 @@ pub fn run_hunting(a: HuntingArgs) -> Result<(), CliError> {
         speed_kmh("--speeds", *s)?;
     }
     crate::config::in_range("--disturbance", a.disturbance, 0.0, 0.1, "m")?;
-    crate::config::positive("--duration", a.duration)?;
-    crate::config::in_range(
-        "--duration",
-        a.duration,
-        0.0,
-        crate::runner::MAX_TAIL_S,
-        "s",
-    )?;
+    crate::config::duration_s("--duration", a.duration)?;
     let v = vehicle(&a.vehicle)?;
     let c = contact()?;
     let ms: Vec<f64> = speeds.iter().map(|s| s / 3.6).collect();
