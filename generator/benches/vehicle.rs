@@ -27,12 +27,13 @@
 mod fema_case;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use generator::bridge::deck::DeckMotion;
+use generator::contact::simple::SimpleContact;
 use generator::contact::{ContactConfig, NonlinearContact};
-use generator::motion::DeckMotion;
 use generator::track::TrackParams;
 use generator::vehicle::model::{dof, N_DOF};
 use generator::vehicle::system::CarSystem;
-use generator::vehicle::{Prepared, SimConfig, SimpleContact, Vehicle};
+use generator::vehicle::{Prepared, SimConfig, Vehicle};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};

@@ -10,8 +10,8 @@ mod fema_case;
 
 use generator::bridge::{deck_motion, Sdof};
 use generator::contact::{ContactConfig, NonlinearContact};
-use generator::irregularity::{IrregularitySettings, TrackIrregularity};
 use generator::records::{self, ComponentChoice};
+use generator::track::irregularity::{IrregularitySettings, TrackIrregularity};
 use generator::track::TrackParams;
 use generator::vehicle::{Histories, Prepared, SimConfig, Vehicle};
 use std::sync::Arc;

@@ -1,36 +1,51 @@
 //! Derailment fragility of vehicles on railway bridges under earthquakes (Jin & Liu 2022):
 //! the std side that runs the campaign and bakes the tables.
 //!
-//! Data flow: [`records`] (ground motions) -> [`bridge`] (decoupled SDOF, absolute deck motion)
-//! -> [`track`] (moving rail oscillators) + [`vehicle`] (31-DOF car) + [`contact`] (nonlinear
-//! wheel-rail contact) integrated by [`integrate`] (Zhai) -> [`spectra`] (intensity measures).
+//! The modules follow the data flow, each using only those listed before it
+//! (`ARCHITECTURE.md`; the layering is checked by a test):
+//!
+//! * foundations: [`units`] (constants, number display), [`grid`] (uniform-grid lookup),
+//!   [`integrate`] (the Zhai explicit integrator), [`plots`] (SVG charts), [`wheel_rail`] (the
+//!   frame conventions and the vehicle-contact interface);
+//! * ground motion: [`spectra`] (intensity measures of sampled motions), [`records`] (readers
+//!   and the built-in suite);
+//! * the structure under the train: [`bridge`] (decoupled SDOF or FE viaduct, the deck's
+//!   motion), [`track`] (moving rail oscillators, irregularity);
+//! * the train: [`contact`] (wheel and rail profiles, nonlinear contact), [`vehicle`] (the
+//!   31-DOF car, its simulation and the derailment criteria), [`vbi`] (coupled train-bridge);
+//! * statistics and the campaign: [`fragility`] (lognormal fits), [`campaign`] (IDA per
+//!   record and frequency, checkpoints, shards, reports, the baked table);
+//! * [`products`] (assess, verify, sensitivity, replay, decode) and the [`cli`].
 
-pub mod assess;
-pub mod bake;
-pub mod bridge;
-pub mod campaign;
-pub mod campaign_plots;
-pub mod checkpoint;
-pub mod cli;
-pub mod config;
-pub mod contact;
-pub mod criteria;
-pub mod decode;
-pub mod fragility;
-pub mod ida;
+// One declaration per group: the order is the layering (rustfmt sorts within a group).
+pub mod units;
+
+pub mod grid;
+
 pub mod integrate;
-pub mod irregularity;
-pub mod motion;
+
 pub mod plots;
-pub mod records;
-pub mod replay;
-pub mod report;
-pub mod runner;
-pub mod sensitivity;
-pub mod spectra;
-pub mod stats;
-pub mod track;
-pub mod vbi;
-pub mod vehicle;
-pub mod verify;
+
 pub mod wheel_rail;
+
+pub mod spectra;
+
+pub mod records;
+
+pub mod bridge;
+
+pub mod track;
+
+pub mod contact;
+
+pub mod vehicle;
+
+pub mod vbi;
+
+pub mod fragility;
+
+pub mod campaign;
+
+pub mod products;
+
+pub mod cli;

@@ -48,8 +48,6 @@
 //! ground and deck peaks stay comparable. For raw records (K-NET) a drift in PGD is the user's to
 //! remove.
 
-use crate::motion::DeckMotion;
-
 /// Number of oscillators advanced together (structure-of-arrays chunk width).
 pub const LANES: usize = 8;
 
@@ -521,15 +519,10 @@ pub fn ims_deck(acc: &[f64], vel: &[f64], disp: &[f64], dt: f64) -> Ims {
     out
 }
 
-/// [`ims_deck`] of a [`DeckMotion`].
-pub fn ims_of_deck(deck: &DeckMotion) -> Ims {
-    ims_deck(&deck.lateral_acc, &deck.lateral_vel, &deck.lateral, deck.dt)
-}
-
 /// Arias intensity I_a = π/(2g) ∫ a² dt (m/s), trapezoid.
 pub fn arias_intensity(acc: &[f64], dt: f64) -> f64 {
     let sq: Vec<f64> = acc.iter().map(|a| a * a).collect();
-    std::f64::consts::PI / (2.0 * crate::records::G) * trapezoid(&sq, dt)
+    std::f64::consts::PI / (2.0 * crate::units::G) * trapezoid(&sq, dt)
 }
 
 /// Time (s) at which the normalised cumulative Arias intensity first reaches each fraction

@@ -12,11 +12,11 @@ use common::generator;
 
 use std::path::{Path, PathBuf};
 
-use generator::assess::{self, AssessError, BridgeInput, BridgeSpec, Verdict};
-use generator::bake::{self, BakedTable, TableHeader};
 use generator::bridge::{self, BridgeProperties, Sdof};
+use generator::campaign::bake::{self, BakedTable, TableHeader};
 use generator::campaign::FrequencyStats;
 use generator::fragility::{self, Estimator, Observation};
+use generator::products::assess::{self, AssessError, BridgeInput, BridgeSpec, Verdict};
 use generator::records::{self, synthetic, ComponentChoice, Record};
 
 fn shared_dir() -> Option<PathBuf> {

@@ -160,7 +160,7 @@ fn reduced_campaign_is_deterministic_resumable_and_mergeable() {
     // the baked table decodes in firmware_core and matches its JSON mirror
     let bytes = std::fs::read(one.join("tables/derailment_fragility.drft")).unwrap();
     let t = firmware_core::Table::decode(&bytes).expect("firmware decodes the generator's table");
-    let j = generator::bake::read_table(&one.join("tables/derailment_fragility.json"))
+    let j = generator::campaign::bake::read_table(&one.join("tables/derailment_fragility.json"))
         .expect("json mirror reads");
     assert_eq!(t.entries.len(), j.entries.len());
     for (e, b) in t.entries.iter().zip(&j.entries) {

@@ -415,7 +415,7 @@ fn forces_stay_continuous_through_contact_jumps() {
 /// `(tan d + mu) / (1 - mu tan d)` when it slides up, `d` the contact angle of the flange patch.
 #[test]
 fn flange_contact_y_over_q_is_nadal_s_quotient() {
-    use generator::criteria::wheel_yq_forces;
+    use generator::vehicle::criteria::wheel_yq_forces;
     let m = model();
     let mu = ContactConfig::default().mu;
     let rail = RailState::default();

@@ -2,13 +2,14 @@
 //! function, the rails' motion under a translating and a rolling deck, and the girder deck
 //! left as it was.
 
+use generator::bridge::deck::DeckMotion;
+use generator::bridge::deck::DeckPose;
 use generator::bridge::fem::{FemBridge, FemConfig};
 use generator::bridge::{
     deck_motion, deck_motion_of, pier_top_slope, relative_response, table1_deck_motion,
     BridgeProperties, DeckModel, Sdof,
 };
-use generator::motion::DeckMotion;
-use generator::track::{rail_base, DeckPose, TrackParams};
+use generator::track::{rail_base, TrackParams};
 use generator::vehicle::model::{Model, N_DOF, N_WHEELS};
 use generator::vehicle::system::CarSystem;
 use generator::vehicle::{default_contact, Vehicle};

@@ -62,7 +62,7 @@ fn all_44_fema_components_read_and_match_the_manifest() {
         let r = records::read_record(&dir.join(file)).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(r.acc.len(), *npts, "{file}");
         assert!((r.dt - dt).abs() < 5e-5, "{file}: dt {} vs {dt}", r.dt);
-        let pga = r.pga() / records::G;
+        let pga = r.pga() / generator::units::G;
         assert!(
             (pga - pga_g).abs() < 1e-5,
             "{file}: pga {pga} g vs {pga_g} g"
@@ -82,7 +82,10 @@ fn nga_west1_and_extra_records_read() {
         assert_eq!(r.acc.len(), *npts, "{file}");
         assert_eq!(r.acc[0], 0.0, "{file}: inserted zero sample at t = 0");
         assert!((r.dt - dt).abs() < 5e-5, "{file}: dt {} vs {dt}", r.dt);
-        assert!((r.pga() / records::G - pga_g).abs() < 1e-5, "{file}");
+        assert!(
+            (r.pga() / generator::units::G - pga_g).abs() < 1e-5,
+            "{file}"
+        );
     }
     let dir = shared.join("records/extra");
     for (file, dt, npts, pga_g, comp) in &manifest_rows(&dir) {
@@ -94,7 +97,10 @@ fn nga_west1_and_extra_records_read() {
         assert_eq!(r.acc.len(), *npts, "{file}");
         assert!((r.dt - dt).abs() < 1e-9, "{file}");
         // JMA manifest PGA was computed as max|a| in gal / 980.665.
-        assert!((r.pga() / records::G - pga_g).abs() < 1e-5, "{file} {comp}");
+        assert!(
+            (r.pga() / generator::units::G - pga_g).abs() < 1e-5,
+            "{file} {comp}"
+        );
     }
 }
 

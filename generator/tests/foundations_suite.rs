@@ -47,7 +47,7 @@ fn names() -> Vec<String> {
 
 /// Quantile p of a sample (Hyndman-Fan type 7, the crate's own `stats::percentile`).
 fn quantile(v: &[f64], p: f64) -> f64 {
-    generator::stats::percentile(v, p)
+    generator::fragility::stats::percentile(v, p)
 }
 
 #[test]

@@ -4,6 +4,7 @@
 
 mod common;
 
+mod architecture;
 mod assess_check;
 mod bounded_inputs;
 mod campaign_e2e;

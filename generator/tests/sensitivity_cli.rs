@@ -5,7 +5,7 @@ use common::generator;
 
 use std::path::{Path, PathBuf};
 
-use generator::report::FRAGILITY_CSV_HEADER as HEADER;
+use generator::campaign::report::FRAGILITY_CSV_HEADER as HEADER;
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("compare-{}-{name}", std::process::id()));

@@ -236,7 +236,8 @@ fn lift_table_marks_derailment_by_the_28_mm_criterion() {
         steps: 1,
         time: 1.0,
         histories: None,
-        criteria: generator::criteria::Evaluator::new(&[50e3; 8], 80.0, 1e-4, 0.028).records,
+        criteria: generator::vehicle::criteria::Evaluator::new(&[50e3; 8], 80.0, 1e-4, 0.028)
+            .records,
     };
     let row = |sdof_lift: f64, vbi_lift: f64| Comparison {
         pga: 5.0,
@@ -253,7 +254,8 @@ fn lift_table_marks_derailment_by_the_28_mm_criterion() {
             steps: 1,
             time: 1.0,
             histories: None,
-            criteria: generator::criteria::Evaluator::new(&[50e3; 8], 80.0, 1e-4, 0.028).records,
+            criteria: generator::vehicle::criteria::Evaluator::new(&[50e3; 8], 80.0, 1e-4, 0.028)
+                .records,
         },
         sdof_deck: Default::default(),
         vbi: VbiResult {

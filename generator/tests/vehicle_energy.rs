@@ -1,11 +1,12 @@
 //! Energy: with dampers and creep removed, the total mechanical energy stays constant.
+use generator::contact::normal_only::NormalOnly;
+use generator::contact::simple::SimpleContact;
 use generator::contact::{ContactConfig, NonlinearContact};
 use generator::integrate::Zhai;
 use generator::track::TrackParams;
 use generator::vehicle::model::{dof, N_DOF};
-use generator::vehicle::normal_only::NormalOnly;
 use generator::vehicle::system::CarSystem;
-use generator::vehicle::{Prepared, SimpleContact, Vehicle};
+use generator::vehicle::{Prepared, Vehicle};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -87,7 +87,7 @@ fn vehicle_matrices_are_symmetric_definite_with_four_rigid_modes() {
         let sf = vehicle_matrices(&full);
         let r = &rigid_vectors(&v, &full)[2];
         let energy = (r.transpose() * &sf.k * r)[(0, 0)];
-        let g = generator::vehicle::model::GRAVITY;
+        let g = generator::units::GRAVITY;
         let expected = -g
             * (v.car.mass * v.car.height + 2.0 * v.frame.mass * v.frame.height
                 - (v.car.mass + 2.0 * v.frame.mass) * full.r0);

@@ -1,6 +1,6 @@
 //! Outcomes: a non-finite or runaway run ends `Diverged` (no panic); parameter files round trip.
+use generator::bridge::deck::DeckMotion;
 use generator::contact::{ContactConfig, NonlinearContact};
-use generator::motion::DeckMotion;
 use generator::track::TrackParams;
 use generator::vehicle::simulate::DivergenceCause;
 use generator::vehicle::{sinusoidal_deck, Outcome, Prepared, SimConfig, Vehicle};

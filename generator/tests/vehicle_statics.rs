@@ -7,10 +7,12 @@
 //! model; each test also checks that a model without the gravitational stiffness (a broken
 //! variant) misses the answer.
 
+use generator::contact::simple::SimpleContact;
 use generator::track::TrackParams;
-use generator::vehicle::model::{dof, Model, GRAVITY, N_DOF, N_VEHICLE};
+use generator::units::GRAVITY;
+use generator::vehicle::model::{dof, Model, N_DOF, N_VEHICLE};
 use generator::vehicle::modes::{modes, suspended_matrices, sway_modes, vehicle_matrices};
-use generator::vehicle::{Prepared, SimpleContact, Vehicle};
+use generator::vehicle::{Prepared, Vehicle};
 use generator::wheel_rail::WheelRail;
 use nalgebra::{DMatrix, DVector, Matrix2, SymmetricEigen};
 
@@ -296,7 +298,9 @@ fn quasi_static_wheel_unloading_balances_the_overturning_moment() {
 /// (right) wheels and on each bogie; the loaded wheels gain what the others lose.
 #[test]
 fn quasi_static_unloading_and_overturning_coefficient_follow_the_rigid_body_formula() {
-    use generator::criteria::{raw_signals, Evaluator, OVERTURNING_LIMIT, UNLOADING_LIMIT};
+    use generator::vehicle::criteria::{
+        raw_signals, Evaluator, OVERTURNING_LIMIT, UNLOADING_LIMIT,
+    };
     use generator::wheel_rail::WheelResult;
     let v = Vehicle::default_set();
     let loads = |x: &[f64; N_DOF]| -> [WheelResult; 8] {

@@ -1,4 +1,4 @@
-//! Alarm scenarios on real records, through `generator::replay` (record resampled to the
+//! Alarm scenarios on real records, through `generator::products::replay` (record resampled to the
 //! 100 Hz device rate, sensor 1e-4 m/s² per count, frames decoded back as a gateway would).
 //!
 //! For the chosen bridge (2.9 Hz, 5 %) the sample at which each alarm level latches (from the
@@ -18,8 +18,8 @@
 use firmware_core::spectrum::SI_FIXED_POINT_REL_BOUND;
 use firmware_core::{AlarmLevel, Faults, Message, Mode};
 use generator::bridge::{deck_motion, Sdof};
+use generator::products::replay::{self, ReplayConfig};
 use generator::records::Record;
-use generator::replay::{self, ReplayConfig};
 
 use super::e2e_common::{all_records, inside, ln_alpha_beta, running_si_f64, table};
 

@@ -1,6 +1,6 @@
 //! The committed tables: `tables/derailment_fragility.drft` decodes in firmware_core, and its
 //! header, frequency grid and record hash agree with the generator's JSON mirror
-//! (`derailment_fragility.json`, read with `generator::bake::read_table`), the CSV mirror's
+//! (`derailment_fragility.json`, read with `generator::campaign::bake::read_table`), the CSV mirror's
 //! frequency column and `tables/manifest.json`. Skipped with a notice until the campaign has baked the table.
 
 use std::path::PathBuf;
@@ -24,7 +24,7 @@ fn committed_table_decodes_and_agrees_with_its_json_mirror_and_manifest() {
     let bytes = std::fs::read(&p).unwrap();
     let t = Table::decode(&bytes).unwrap_or_else(|e| panic!("firmware_core refuses it: {e}"));
     let dir: PathBuf = p.parent().unwrap().to_path_buf();
-    let j = generator::bake::read_table(&dir.join("derailment_fragility.json"))
+    let j = generator::campaign::bake::read_table(&dir.join("derailment_fragility.json"))
         .unwrap_or_else(|e| panic!("JSON mirror: {e}"));
     // header
     let h = &j.header;

@@ -3,8 +3,8 @@
 //! with `#[path]`; each uses what it needs).
 #![allow(dead_code)]
 
+use generator::bridge::deck::DeckMotion;
 use generator::bridge::{deck_motion, Sdof};
-use generator::motion::DeckMotion;
 use generator::records::{self, ComponentChoice};
 use std::path::{Path, PathBuf};
 

@@ -4,8 +4,8 @@
 #![no_main]
 
 use generator::campaign::{PairKey, PairResult};
-use generator::checkpoint::entries_from_bytes;
-use generator::ida::IdaSettings;
+use generator::campaign::checkpoint::entries_from_bytes;
+use generator::campaign::ida::IdaSettings;
 use libfuzzer_sys::fuzz_target;
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -176,10 +176,13 @@ fn decoded<'py>(
     frames: &[u8],
     rate_hz: Option<f64>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let (items, _) = generator::decode::decode_frames(frames);
+    let (items, _) = generator::products::decode::decode_frames(frames);
     let out = PyList::empty(py);
     for f in &items {
-        out.append(to_py(py, &generator::decode::frame_json(f, rate_hz))?)?;
+        out.append(to_py(
+            py,
+            &generator::products::decode::frame_json(f, rate_hz),
+        )?)?;
     }
     Ok(out)
 }
@@ -348,8 +351,8 @@ impl Evaluator {
             return Ok(None);
         };
         let d = PyDict::new(py);
-        d.set_item("level", generator::decode::level_name(o.level))?;
-        d.set_item("faults", generator::decode::fault_names(o.faults))?;
+        d.set_item("level", generator::products::decode::level_name(o.level))?;
+        d.set_item("faults", generator::products::decode::fault_names(o.faults))?;
         d.set_item("in_event", o.in_event)?;
         d.set_item("safe", o.is_safe())?;
         Ok(Some(d))

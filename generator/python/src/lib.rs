@@ -150,7 +150,7 @@ fn signal(acc: &Bound<'_, PyAny>, dt: Option<f64>) -> PyResult<Signal> {
 
 /// Checks a damping ratio in [0, 1).
 fn check_damping(name: &'static str, zeta: f64) -> PyResult<f64> {
-    generator::config::damping(name, zeta).map_err(|e| value_error(e.to_string()))
+    generator::cli::config::damping(name, zeta).map_err(|e| value_error(e.to_string()))
 }
 
 /// The metadata of a record as a dict.
@@ -245,11 +245,11 @@ fn ims<'py>(
     let s = signal(acc, dt)?;
     let zeta = check_damping("damping", damping)?;
     let pga = pga
-        .map(|p| generator::config::pga("pga", p).map_err(|e| value_error(e.to_string())))
+        .map(|p| generator::cli::config::pga("pga", p).map_err(|e| value_error(e.to_string())))
         .transpose()?;
     let sdof = match bridge_freq {
         Some(f) => {
-            let f = generator::config::bridge_freq("bridge_freq", f)
+            let f = generator::cli::config::bridge_freq("bridge_freq", f)
                 .map_err(|e| value_error(e.to_string()))?;
             Some(Sdof::from_frequency(
                 f,
@@ -578,6 +578,6 @@ fn derailment(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(peak_periods, m)?)?;
     m.add_class::<FragilityTable>()?;
     evaluator::register(m)?;
-    m.add("G", records::G)?;
+    m.add("G", generator::units::G)?;
     Ok(())
 }

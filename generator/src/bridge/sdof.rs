@@ -32,8 +32,14 @@
 //! body) is what [`relative_response`] returns the input for; it is equivalent, see the test
 //! `absolute_frame_agrees_with_direct_integration` in `tests/foundations_bridge.rs`.
 
-use crate::motion::DeckMotion;
-use crate::spectra::{ims, ims_of_deck, integrate, sdof_response, Ims};
+use super::deck::ims_of_deck;
+use crate::bridge::deck::DeckMotion;
+use crate::spectra::{ims, integrate, sdof_response, Ims};
+
+/// Largest bridge SDOF frequency accepted (Hz). The lateral frequencies of railway pier-girder
+/// systems lie between about 0.5 and 5 Hz (the campaign's range); 100 Hz is far above any, and
+/// bounds omega^2 = (2 pi f)^2 so that the deck response stays finite.
+pub const MAX_BRIDGE_FREQ_HZ: f64 = 100.0;
 
 /// An invalid bridge description.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

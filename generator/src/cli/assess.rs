@@ -1,15 +1,17 @@
 //! `generator assess`: the designer's check of one bridge, a record set or a whole line
-//! against a baked fragility table ([`crate::assess`]), without vehicle simulation.
+//! against a baked fragility table ([`crate::products::assess`]), without vehicle simulation.
 
 use std::path::{Path, PathBuf};
 
 use clap::{ArgGroup, Args};
 
 use super::{emit, CliError};
-use crate::assess::{self, BridgeAssessment, BridgeInput, FrequencySource, LineAssessment};
-use crate::bake::{self, BakedTable};
 use crate::bridge::BridgeProperties;
-use crate::config::{self, RecordSource};
+use crate::campaign::bake::{self, BakedTable};
+use crate::cli::config::{self, RecordSource};
+use crate::products::assess::{
+    self, BridgeAssessment, BridgeInput, FrequencySource, LineAssessment,
+};
 use crate::records::{self, ComponentChoice, Record};
 use crate::spectra::Ims;
 

@@ -1,11 +1,11 @@
 //! `generator campaign` and `generator merge`: the IDA campaign, its shards and their merge.
 
 use super::CliError;
+use crate::campaign::ida::{IdaSettings, Search};
+use crate::campaign::run::{self, CampaignSettings, RecordSource, RunOptions};
 use crate::campaign::Shard;
 use crate::fragility::Estimator;
-use crate::ida::{IdaSettings, Search};
-use crate::irregularity::{GermanLevel, IrregularitySettings};
-use crate::runner::{self, CampaignSettings, RecordSource, RunOptions};
+use crate::track::irregularity::{GermanLevel, IrregularitySettings};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 
@@ -39,13 +39,9 @@ pub enum SearchKind {
     Bracket,
 }
 
-/// Fit of record.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum EstimatorKind {
-    /// The paper's moment formulas.
-    Moments,
-    /// Maximum likelihood with right-censored records.
-    Mle,
+/// The defaults of every campaign option: the library's own ([`CampaignSettings::default`]).
+fn defaults() -> CampaignSettings {
+    CampaignSettings::default()
 }
 
 /// Arguments of `generator campaign`.
@@ -65,25 +61,25 @@ pub struct CampaignArgs {
     #[arg(long, default_value = "0.5:5.0:0.25")]
     pub freqs: String,
     /// Train speed (km/h).
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = defaults().speed_kmh)]
     pub speed: f64,
     /// Vehicle parameter set (crh380a, zhai-passenger) or a JSON file.
-    #[arg(long, default_value = "crh380a")]
+    #[arg(long, default_value_t = defaults().vehicle)]
     pub vehicle: String,
     /// Track irregularity.
     #[arg(long, value_enum, default_value_t = Irregularity::None)]
     pub irregularity: Irregularity,
     /// Bridge SDOF damping ratio.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = defaults().bridge_damping)]
     pub damping: f64,
     /// First PGA of the IDA (m/s²).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = defaults().ida.start)]
     pub pga_start: f64,
     /// PGA step (m/s²).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = defaults().ida.step)]
     pub pga_step: f64,
     /// PGA cap (m/s²): a record that never derails below it is right-censored.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = defaults().ida.cap)]
     pub pga_cap: f64,
     /// IDA search strategy.
     #[arg(long, value_enum, default_value_t = SearchKind::Bracket)]
@@ -91,25 +87,25 @@ pub struct CampaignArgs {
     /// Grid steps per stride of the bracketed search (32 steps = 3.2 m/s² by default; the
     /// bisection that follows finds the same grid PGA as the linear search when the lift grows
     /// monotonically with PGA).
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = crate::campaign::ida::DEFAULT_STRIDE)]
     pub stride: u32,
     /// Refine the critical PGA by bisection to this tolerance (m/s²).
     #[arg(long)]
     pub refine: Option<f64>,
     /// Extra PGA steps after the critical one to detect non-monotonic IDA curves (linear search).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = defaults().ida.monotonic_check)]
     pub monotonic_check: u32,
     /// Fit baked into the table.
-    #[arg(long, value_enum, default_value_t = EstimatorKind::Moments)]
-    pub estimator: EstimatorKind,
+    #[arg(long, value_enum, default_value_t = defaults().reduce.estimator)]
+    pub estimator: Estimator,
     /// Bootstrap resamples for the confidence bands (0: none).
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = defaults().reduce.n_boot)]
     pub bootstrap: usize,
     /// Integration step (s).
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = defaults().dt)]
     pub dt: f64,
     /// Free-vibration tail after each record (s).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = defaults().tail)]
     pub tail: f64,
     /// Use only the first N records (quick runs).
     #[arg(long)]
@@ -158,11 +154,11 @@ pub fn parse_freqs(s: &str) -> Result<Vec<f64>, String> {
         }
         // the grid size is checked before the grid is built
         let n = ((b - a) / c + 1e-9).floor();
-        if n.is_nan() || n >= runner::MAX_FREQS as f64 {
+        if n.is_nan() || n >= run::MAX_FREQS as f64 {
             return Err(format!(
                 "frequencies `{s}`: {} frequencies, more than the {} a campaign may have",
-                crate::config::num(n + 1.0),
-                runner::MAX_FREQS
+                crate::units::num(n + 1.0),
+                run::MAX_FREQS
             ));
         }
         let n = n as usize;
@@ -183,16 +179,13 @@ pub fn parse_freqs(s: &str) -> Result<Vec<f64>, String> {
 }
 
 fn invalid(msg: String) -> CliError {
-    CliError::Run(runner::RunError::Invalid(msg))
+    CliError::Run(run::RunError::Invalid(msg))
 }
 
 impl CampaignArgs {
     /// The validated settings.
     pub fn settings(&self) -> Result<CampaignSettings, CliError> {
         let freqs = parse_freqs(&self.freqs).map_err(invalid)?;
-        if self.stride == 0 {
-            return Err(invalid("--stride must be at least 1 grid step".into()));
-        }
         let s = CampaignSettings {
             records: match &self.records {
                 None => RecordSource::Builtin,
@@ -230,27 +223,24 @@ impl CampaignArgs {
             },
             dt: self.dt,
             tail: self.tail,
-            criterion: 0.028,
+            criterion: crate::vehicle::criteria::DERAIL_LIFT,
             reduce: crate::campaign::ReduceSettings {
-                estimator: match self.estimator {
-                    EstimatorKind::Moments => Estimator::Moments,
-                    EstimatorKind::Mle => Estimator::MaxLikelihood,
-                },
+                estimator: self.estimator,
                 n_boot: self.bootstrap,
                 ..Default::default()
             },
             deck_model: self.deck.deck_model,
             rail_height: self.deck.rail_height()?,
-            criteria: crate::criteria::CriterionSet::parse_list(&self.criterion)
+            criteria: crate::vehicle::criteria::CriterionSet::parse_list(&self.criterion)
                 .map_err(|e| invalid(format!("--criterion: {e}")))?
                 .members(),
         };
-        if s.criteria[0] != crate::criteria::Criterion::Lift && self.bake_into.is_some() {
+        if s.criteria[0] != crate::vehicle::criteria::Criterion::Lift && self.bake_into.is_some() {
             return Err(invalid(
                 "--bake-into needs the lift among the criteria: the tables are baked on it".into(),
             ));
         }
-        s.validate()?;
+        s.validate().map_err(|e| CliError::Run(e.into()))?;
         Ok(s)
     }
 }
@@ -259,7 +249,7 @@ impl CampaignArgs {
 fn bake_into(out: &Path, dest: &Path) -> Result<(), CliError> {
     std::fs::create_dir_all(dest).map_err(super::write_err(dest))?;
     for f in ["drft", "json", "csv"]
-        .map(|e| format!("{}.{e}", crate::bake::STEM))
+        .map(|e| format!("{}.{e}", crate::campaign::bake::STEM))
         .into_iter()
         .chain(["manifest.json".to_string()])
     {
@@ -275,11 +265,11 @@ fn bake_into(out: &Path, dest: &Path) -> Result<(), CliError> {
 pub fn run(a: CampaignArgs) -> Result<(), CliError> {
     let settings = a.settings()?;
     if a.threads
-        .is_some_and(|n| !(1..=runner::MAX_THREADS).contains(&n))
+        .is_some_and(|n| !(1..=run::MAX_THREADS).contains(&n))
     {
         return Err(invalid(format!(
             "--threads must be 1 ..= {}",
-            runner::MAX_THREADS
+            run::MAX_THREADS
         )));
     }
     let shard = match &a.shard {
@@ -287,7 +277,7 @@ pub fn run(a: CampaignArgs) -> Result<(), CliError> {
         None => Shard::ALL,
     };
     let t0 = std::time::Instant::now();
-    let inputs = runner::prepare_inputs(&settings, shard)?;
+    let inputs = run::prepare_inputs(&settings, shard)?;
     eprintln!(
         "campaign: {} records x {} frequencies, vehicle {} at {} km/h, shard {}/{} -> {}",
         inputs.records.len(),
@@ -303,7 +293,7 @@ pub fn run(a: CampaignArgs) -> Result<(), CliError> {
         progress: !a.no_progress,
         fail_after_pairs: a.fail_after_pairs,
     };
-    let results = runner::run_shard(&inputs, &a.out, &opts)?;
+    let results = run::run_shard(&inputs, &a.out, &opts)?;
     if shard.count > 1 {
         eprintln!(
             "shard {}/{} done: {} pairs in {:.1} s; merge the shard folders with `generator merge`",
@@ -314,7 +304,7 @@ pub fn run(a: CampaignArgs) -> Result<(), CliError> {
         );
         return Ok(());
     }
-    let fin = runner::finish(&inputs.file, &results, &a.out)?;
+    let fin = run::finish(&inputs.file, &results, &a.out)?;
     print!("{}", fin.summary);
     eprintln!(
         "wall time {:.1} s; outputs in {}",
@@ -343,13 +333,15 @@ pub struct MergeArgs {
 
 /// Runs `generator merge`.
 pub fn run_merge(a: MergeArgs) -> Result<(), CliError> {
-    let (file, results) = runner::merge_shards(&a.shards)?;
-    if file.settings.criteria[0] != crate::criteria::Criterion::Lift && a.bake_into.is_some() {
+    let (file, results) = run::merge_shards(&a.shards)?;
+    if file.settings.criteria[0] != crate::vehicle::criteria::Criterion::Lift
+        && a.bake_into.is_some()
+    {
         return Err(invalid(
             "--bake-into needs the lift among the criteria: the tables are baked on it".into(),
         ));
     }
-    let fin = runner::finish(&file, &results, &a.out)?;
+    let fin = run::finish(&file, &results, &a.out)?;
     print!("{}", fin.summary);
     if let Some(d) = &a.bake_into {
         bake_into(&a.out, d)?;

@@ -1,7 +1,7 @@
 //! `generator compare`: the sensitivity of the fragility to a campaign's settings.
 
 use super::CliError;
-use crate::sensitivity;
+use crate::products::sensitivity;
 use clap::Args;
 use std::path::PathBuf;
 

@@ -22,7 +22,7 @@ pub struct DeckArgs {
 impl DeckArgs {
     /// The rail height the options give (none for the girder deck), checked.
     pub fn rail_height(&self) -> Result<Option<f64>, CliError> {
-        let bad = |m: String| CliError::Run(crate::runner::RunError::Invalid(m));
+        let bad = |m: String| CliError::Run(crate::campaign::run::RunError::Invalid(m));
         match (self.deck_model, self.rail_height) {
             (DeckModel::Girder, Some(_)) => Err(bad(
                 "--rail-height applies only with --deck-model rail-level".into(),

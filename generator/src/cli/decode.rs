@@ -5,14 +5,14 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::CliError;
-use crate::config;
-use crate::decode::DecodeError;
+use crate::cli::config;
+use crate::products::decode::DecodeError;
 
 /// Arguments of `generator decode`.
 #[derive(Debug, Args)]
 #[command(
     after_help = "Example:\n  generator replay suite:5 --bridge-freq 2 --table t.drft --frames f.bin && generator decode f.bin --rate 100\n\n\
-One JSON object per frame on standard output (fields in the generator::decode docs), with `utc` \
+One JSON object per frame on standard output (fields in the generator::products::decode docs), with `utc` \
 times after the stream's time base; a frame that does not decode is an {\"type\":\"error\",...} line \
 and decoding goes on. A summary goes to standard error. With --max-silence S every gap of more than \
 S s between a channel's heartbeats (the receiver rule: recommended S = 2 x the heartbeat period plus \
@@ -55,15 +55,15 @@ pub fn run(a: DecodeArgs) -> Result<(), CliError> {
     };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
-    let s = crate::decode::decode_to_json_lines(&bytes, rate, &mut out)?;
+    let s = crate::products::decode::decode_to_json_lines(&bytes, rate, &mut out)?;
     eprintln!(
         "{} frames decoded, {} refused, {} trailing bytes without a delimiter",
         s.frames, s.refused, s.trailing
     );
     if let Some(max_silence_s) = max_silence {
-        let (frames, _) = crate::decode::decode_frames(&bytes);
-        let r = crate::decode::stream_rate(&frames, rate).ok_or(DecodeError::NoRate)?;
-        let faults = crate::decode::liveness_faults(&frames, r, max_silence_s);
+        let (frames, _) = crate::products::decode::decode_frames(&bytes);
+        let r = crate::products::decode::stream_rate(&frames, rate).ok_or(DecodeError::NoRate)?;
+        let faults = crate::products::decode::liveness_faults(&frames, r, max_silence_s);
         for f in &faults {
             writeln!(out, "{f}").map_err(DecodeError::Write)?;
         }

@@ -6,9 +6,9 @@ use firmware_core::alarm::{DetectorConfig, Levels};
 use firmware_core::{BridgeSpec, Mode};
 
 use super::{emit, load_scaled, write_err, CliError};
-use crate::config::{self, RecordSource};
-use crate::decode;
-use crate::replay::{self, ReplayConfig, Sensor};
+use crate::cli::config::{self, RecordSource};
+use crate::products::decode;
+use crate::products::replay::{self, ReplayConfig, Sensor};
 
 /// Where the emulated sensor sits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -380,7 +380,7 @@ pub fn run(a: ReplayArgs) -> Result<(), CliError> {
     };
     let text = if a.json {
         let mut out = Vec::new();
-        crate::decode::decode_to_json_lines(&r.frames, Some(rate), &mut out)?;
+        crate::products::decode::decode_to_json_lines(&r.frames, Some(rate), &mut out)?;
         String::from_utf8_lossy(&out).into_owned()
     } else {
         let f = r.fragility;

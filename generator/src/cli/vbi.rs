@@ -70,7 +70,7 @@ pub struct VbiCheckArgs {
 
 /// Runs the check.
 pub fn run(a: VbiCheckArgs) -> Result<(), CliError> {
-    use crate::config::{duration_s, in_range, pga, positive, speed_kmh};
+    use crate::cli::config::{duration_s, in_range, pga, positive, speed_kmh};
     speed_kmh("--speed-kmh", a.speed_kmh)?;
     duration_s("--duration", a.duration)?;
     in_range("--cars", a.cars as f64, 1.0, 64.0, "cars")?;
@@ -92,7 +92,7 @@ pub fn run(a: VbiCheckArgs) -> Result<(), CliError> {
         h_r: a.rail_height,
         ..TrackParams::default()
     };
-    let vehicle = Vehicle::from_set(&a.vehicle).map_err(VbiError::from)?;
+    let vehicle = Vehicle::load(&a.vehicle).map_err(VbiError::from)?;
     let contact = default_contact().map_err(VbiError::from)?;
     let speed = a.speed_kmh / 3.6;
     let prepared = Prepared::new(&vehicle, &track, &contact, speed).map_err(VbiError::from)?;

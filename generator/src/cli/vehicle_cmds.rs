@@ -3,8 +3,8 @@
 
 use super::{write_err, CliError, RecordArgs};
 use crate::bridge;
-use crate::irregularity::{GermanLevel, IrregularitySettings, TrackIrregularity};
 use crate::plots::{grid_charts, line_chart, Chart, Series};
+use crate::track::irregularity::{GermanLevel, IrregularitySettings, TrackIrregularity};
 use crate::track::TrackParams;
 use crate::vehicle::modes::{modes, track_matrices, write_modes_csv};
 use crate::vehicle::sweep::{
@@ -29,26 +29,20 @@ fn time_chart(title: &str, y: &str, series: Vec<Series>) -> Chart {
 }
 
 fn vehicle(name: &str) -> Result<Vehicle, CliError> {
-    let p = Path::new(name);
-    let v = if p.is_file() {
-        Vehicle::from_file(p)
-    } else {
-        Vehicle::from_set(name)
-    };
-    v.map_err(|e| CliError::Run(crate::runner::RunError::Vehicle(e)))
+    Vehicle::load(name).map_err(|e| CliError::Run(crate::campaign::run::RunError::Vehicle(e)))
 }
 
 fn contact() -> Result<crate::contact::NonlinearContact, CliError> {
-    default_contact().map_err(|e| CliError::Run(crate::runner::RunError::Contact(e.to_string())))
+    default_contact().map_err(|e| CliError::Run(crate::campaign::run::RunError::Contact(e)))
 }
 
 /// A train speed flag (km/h) checked: positive, at most the campaign's bound.
 fn speed_kmh(name: &'static str, kmh: f64) -> Result<f64, CliError> {
-    Ok(crate::config::speed_kmh(name, kmh)?)
+    Ok(crate::cli::config::speed_kmh(name, kmh)?)
 }
 
 fn vehicle_err(e: crate::vehicle::VehicleError) -> CliError {
-    CliError::Run(crate::runner::RunError::Vehicle(e))
+    CliError::Run(crate::campaign::run::RunError::Vehicle(e))
 }
 
 /// Arguments of `generator simulate`.
@@ -88,7 +82,7 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
     let deck = match (&sdof, a.deck.deck_model) {
         (Some(b), model) => {
             bridge::table1_deck_motion(model, b, &r.acc, r.dt).ok_or_else(|| {
-                CliError::Run(crate::runner::RunError::Invalid(format!(
+                CliError::Run(crate::campaign::run::RunError::Invalid(format!(
                 "--deck-model rail-level needs a Table 1 pier height for {} Hz; none in 0.5..500 m",
                 b.freq_hz
             )))
@@ -98,7 +92,7 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
             bridge::deck_motion(&bridge::Sdof::from_frequency(1e3, 0.05), &r.acc, r.dt)
         }
         (None, bridge::DeckModel::RailLevel) => {
-            return Err(CliError::Run(crate::runner::RunError::Invalid(
+            return Err(CliError::Run(crate::campaign::run::RunError::Invalid(
                 "--deck-model rail-level needs a bridge (--bridge-freq)".into(),
             )))
         }
@@ -119,7 +113,11 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
     });
     let cfg = SimConfig {
         speed,
-        stop_at_lift: if a.no_stop { None } else { Some(0.028) },
+        stop_at_lift: if a.no_stop {
+            None
+        } else {
+            Some(crate::vehicle::criteria::DERAIL_LIFT)
+        },
         record_every: Some(20),
         irregularity: irr,
         ..SimConfig::default()
@@ -231,8 +229,8 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
 }
 
 /// The criteria's maxima, times, places and first exceedances, one line each.
-pub fn criteria_text(records: &[crate::criteria::CriterionRecord; 6]) -> String {
-    use crate::criteria::Criterion;
+pub fn criteria_text(records: &[crate::vehicle::criteria::CriterionRecord; 6]) -> String {
+    use crate::vehicle::criteria::Criterion;
     use std::fmt::Write as _;
     let mut s = String::from(
         "criteria (windowed maximum at its time and place / limit; first exceedance):\n",
@@ -275,9 +273,9 @@ pub fn criteria_text(records: &[crate::criteria::CriterionRecord; 6]) -> String 
 fn criteria_plot(
     path: &Path,
     h: &crate::vehicle::Histories,
-    records: &[crate::criteria::CriterionRecord; 6],
+    records: &[crate::vehicle::criteria::CriterionRecord; 6],
 ) -> Result<(), CliError> {
-    use crate::criteria::{Criterion, OVERTURNING_LIMIT, UNLOADING_LIMIT, YQ_LIMIT};
+    use crate::vehicle::criteria::{Criterion, OVERTURNING_LIMIT, UNLOADING_LIMIT, YQ_LIMIT};
     let t = &h.t;
     let (t0, t1) = (
         t.first().copied().unwrap_or(0.0),
@@ -285,7 +283,7 @@ fn criteria_plot(
     );
     let limit =
         |v: f64| Series::new(format!("limit {v:.3}"), &[t0, t1], &[v, v]).styled((0, 0, 0), 1);
-    let wheel_name = |w: usize| crate::criteria::Location::Wheel(w).describe();
+    let wheel_name = |w: usize| crate::vehicle::criteria::Location::Wheel(w).describe();
     let col = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..t.len()).map(f).collect() };
     let mut yq: Vec<Series> = (0..8)
         .map(|w| Series::new(wheel_name(w), t, &col(&|i| h.criteria_windowed[i].yq[w])))
@@ -367,8 +365,8 @@ pub struct SweepArgs {
 /// Runs `generator sweep`.
 pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
     speed_kmh("--speed", a.speed)?;
-    crate::config::pga("--amplitude", a.amplitude)?;
-    let invalid = |m: String| CliError::Run(crate::runner::RunError::Invalid(m));
+    crate::cli::config::pga("--amplitude", a.amplitude)?;
+    let invalid = |m: String| CliError::Run(crate::campaign::run::RunError::Invalid(m));
     let frequencies = super::campaign::parse_freqs(&a.freqs).map_err(invalid)?;
     let cycles_ok = a.ramp_cycles >= 0.0
         && a.settle_cycles >= 0.0
@@ -566,12 +564,12 @@ pub struct HuntingArgs {
 /// Runs `generator hunting`.
 pub fn run_hunting(a: HuntingArgs) -> Result<(), CliError> {
     let speeds = super::campaign::parse_freqs(&a.speeds)
-        .map_err(|e| CliError::Run(crate::runner::RunError::Invalid(e)))?;
+        .map_err(|e| CliError::Run(crate::campaign::run::RunError::Invalid(e)))?;
     for s in &speeds {
         speed_kmh("--speeds", *s)?;
     }
-    crate::config::in_range("--disturbance", a.disturbance, 0.0, 0.1, "m")?;
-    crate::config::duration_s("--duration", a.duration)?;
+    crate::cli::config::in_range("--disturbance", a.disturbance, 0.0, 0.1, "m")?;
+    crate::cli::config::duration_s("--duration", a.duration)?;
     let v = vehicle(&a.vehicle)?;
     let c = contact()?;
     let ms: Vec<f64> = speeds.iter().map(|s| s / 3.6).collect();

@@ -1,9 +1,9 @@
 //! `generator verify`: full simulations against the baked table's p_f.
 
 use super::{write_err, CliError};
+use crate::campaign::run::RunError;
+use crate::products::verify::{self, VerifyConfig};
 use crate::records::{self, ComponentChoice};
-use crate::runner::RunError;
-use crate::verify::{self, VerifyConfig};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -54,22 +54,23 @@ pub fn run(a: VerifyArgs) -> Result<(), CliError> {
         Some(super::campaign::parse_freqs(&a.pgas).map_err(invalid)?)
     };
     for f in &freqs {
-        crate::config::bridge_freq("--freqs", *f)?;
+        crate::cli::config::bridge_freq("--freqs", *f)?;
     }
     for p in pgas.iter().flatten() {
-        crate::config::pga("--pgas", *p)?;
+        crate::cli::config::pga("--pgas", *p)?;
     }
-    crate::config::in_range(
+    crate::cli::config::in_range(
         "--speed",
         a.speed,
         f64::MIN_POSITIVE,
-        crate::runner::MAX_SPEED_KMH,
+        crate::campaign::run::MAX_SPEED_KMH,
         "km/h",
     )?;
     if let Some(az) = a.azimuth {
-        crate::config::in_range("--azimuth", az, -360.0, 360.0, "degrees")?;
+        crate::cli::config::in_range("--azimuth", az, -360.0, 360.0, "degrees")?;
     }
-    let table = crate::bake::read_table(&a.table).map_err(|e| CliError::Run(RunError::Bake(e)))?;
+    let table = crate::campaign::bake::read_table(&a.table)
+        .map_err(|e| CliError::Run(RunError::Bake(e)))?;
     let mseed = a.mseed.options()?;
     let records = if a.records.is_dir() {
         records::read_folder_with(&a.records, ComponentChoice::First, &mseed)?
@@ -86,14 +87,10 @@ pub fn run(a: VerifyArgs) -> Result<(), CliError> {
     } else {
         vec![records::read_record_with(&a.records, &mseed)?]
     };
-    let v = if std::path::Path::new(&a.vehicle).is_file() {
-        crate::vehicle::Vehicle::from_file(std::path::Path::new(&a.vehicle))
-    } else {
-        crate::vehicle::Vehicle::from_set(&a.vehicle)
-    }
-    .map_err(|e| CliError::Run(RunError::Vehicle(e)))?;
-    let contact = crate::vehicle::default_contact()
-        .map_err(|e| CliError::Run(RunError::Contact(e.to_string())))?;
+    let v = crate::vehicle::Vehicle::load(&a.vehicle)
+        .map_err(|e| CliError::Run(RunError::Vehicle(e)))?;
+    let contact =
+        crate::vehicle::default_contact().map_err(|e| CliError::Run(RunError::Contact(e)))?;
     let cfg = VerifyConfig {
         freqs,
         pgas,
@@ -130,9 +127,9 @@ pub fn run(a: VerifyArgs) -> Result<(), CliError> {
         );
     }
     print!("\n{sum}");
-    let points: Vec<crate::assess::MapPoint> = rows
+    let points: Vec<crate::products::assess::MapPoint> = rows
         .iter()
-        .map(|r| crate::assess::MapPoint {
+        .map(|r| crate::products::assess::MapPoint {
             label: if r.derailed {
                 "D".into()
             } else {
@@ -143,7 +140,7 @@ pub fn run(a: VerifyArgs) -> Result<(), CliError> {
         })
         .collect();
     let svg = a.out.join("verify.svg");
-    if let Err(e) = crate::assess::plot_cloud_map(&svg, &table, &points) {
+    if let Err(e) = crate::products::assess::plot_cloud_map(&svg, &table, &points) {
         eprintln!("note: no plot: {e}");
     }
     println!(

@@ -78,7 +78,9 @@ pub mod conicity;
 pub mod creep;
 pub mod geometry;
 pub mod normal;
+pub mod normal_only;
 pub mod profile;
+pub mod simple;
 pub mod tables;
 
 use creep::{creep_forces, Kalker};

@@ -70,14 +70,7 @@
 use std::path::Path;
 
 use super::ContactError;
-
-/// `f as usize` (truncation; negative and NaN give 0) through `i64`, cheaper than the
-/// saturating `u64` conversion and the same below `2^63` (larger values saturate and fail the
-/// callers' range checks either way).
-#[inline(always)]
-pub fn index_of(f: f64) -> usize {
-    (f as i64).max(0) as usize
-}
+use crate::grid::index_of;
 
 /// A function `h(x)` sampled on a uniform grid with its first two derivatives (m, -, 1/m).
 #[derive(Debug, Clone, PartialEq)]

@@ -9,8 +9,8 @@
 use rayon::prelude::*;
 
 use super::geometry::{Geometry, SearchPose, NO_RAIL};
-use super::profile::index_of;
 use super::PatchBuilder;
+use crate::grid::index_of;
 
 /// Number of interpolated values per patch.
 pub const NF: usize = 17;

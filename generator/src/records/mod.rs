@@ -45,8 +45,7 @@ pub use manifest::{
 };
 pub use mseed::MseedOptions;
 
-/// Standard gravity (m/s²), the conversion factor of records in g.
-pub const G: f64 = 9.80665;
+use crate::units::G;
 
 /// Largest time step a record may have (s). Strong-motion records are sampled at 50 Hz or
 /// faster (dt <= 0.02 s); a step of a second resolves nothing of a structure's response, and a

@@ -11,9 +11,9 @@
 //! `Y_d = Y_b − H_r θ_b` (absolute), and the vertical and roll components.
 
 use super::{run, VbiConfig, VbiError, VbiHistories, VbiOutcome, VbiResult};
+use crate::bridge::deck::DeckMotion;
 use crate::bridge::fem::FemBridge;
 use crate::bridge::{deck_motion_of, DeckModel, Sdof};
-use crate::motion::DeckMotion;
 use crate::plots::{grid_charts, Chart, PlotError, Series};
 use crate::track::TrackParams;
 use crate::vehicle::{Outcome, Prepared, SimConfig, SimResult};
@@ -21,8 +21,7 @@ use crate::wheel_rail::WheelRail;
 use std::io::Write;
 use std::path::Path;
 
-/// Derailment criterion on the maximum wheel lift (m), docs/METHOD.md section 5.6.
-pub const DERAIL_LIFT: f64 = 0.028;
+use crate::vehicle::criteria::DERAIL_LIFT;
 
 /// The two methods at one PGA.
 #[derive(Debug, Clone)]
@@ -95,7 +94,7 @@ pub fn compare<C: WheelRail>(
         dt: cfg.dt,
         tail: (cfg.duration - deck.duration()).max(0.0),
         stop_at_lift: cfg.stop_at_lift,
-        stop_on: crate::criteria::CriterionSet::LIFT,
+        stop_on: crate::vehicle::criteria::CriterionSet::LIFT,
         evaluate_criteria: true,
         record_every: None,
         initial_displacement: Vec::new(),
@@ -114,7 +113,7 @@ pub fn compare<C: WheelRail>(
 }
 
 /// Lateral rail base `Y_b − H_r θ_b` of a pose.
-fn rail_y(track: &TrackParams, p: &crate::track::DeckPose) -> f64 {
+fn rail_y(track: &TrackParams, p: &crate::bridge::deck::DeckPose) -> f64 {
     p.y - track.h_r * p.theta
 }
 
@@ -123,7 +122,7 @@ fn deck_rail_y(track: &TrackParams, deck: &DeckMotion, t: f64) -> f64 {
     let s = deck.at(t);
     rail_y(
         track,
-        &crate::track::DeckPose {
+        &crate::bridge::deck::DeckPose {
             y: s.y,
             theta: s.theta,
             ..Default::default()

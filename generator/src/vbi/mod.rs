@@ -81,9 +81,9 @@ pub mod train;
 
 pub use train::{DeckSource, Train};
 
+use crate::bridge::deck::DeckPose;
 use crate::bridge::fem::{newmark, FemBridge, FemError, Newmark};
 use crate::integrate::Zhai;
-use crate::track::DeckPose;
 use crate::vehicle::model::{dof, wheel_of, N_DOF, N_WHEELS};
 use crate::vehicle::{Prepared, WheelId};
 use crate::wheel_rail::WheelRail;
@@ -151,7 +151,7 @@ impl Default for VbiConfig {
             bridge_substeps: 10,
             start_x: None,
             duration: 10.0,
-            stop_at_lift: Some(0.028),
+            stop_at_lift: Some(crate::vehicle::criteria::DERAIL_LIFT),
             record_every: None,
             damping_freqs: None,
             feedback: true,

@@ -13,9 +13,10 @@
 //! per rail and direction, reduced to the girder axis by eq. 5 transposed:
 //! `(F_y, F_z, M_x) = (F_y, F_z, −H_r F_y ± L_r F_z)` (+ left rail).
 
+use crate::bridge::deck::DeckPose;
 use crate::bridge::fem::FemBridge;
 use crate::integrate::SecondOrderSystem;
-use crate::track::{rail_base, DeckPose};
+use crate::track::rail_base;
 use crate::vehicle::model::{dof, wheel_index, Model, N_DOF, N_WHEELS};
 use crate::vehicle::system::{rail_head, CarSystem};
 use crate::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};

@@ -15,15 +15,12 @@
 //! the track axis and yaw leave every element unstrained. Rotational elements (the anti-roll
 //! bar) use `G` on roll coordinates directly.
 
-use super::params::DamperCurve;
+use super::params::{DamperCurve, MAX_KNEES};
 
-/// Maximum number of knees of a damper law.
-pub const MAX_KNEES: usize = 6;
 /// Maximum number of non-zero entries of an element's `G`.
 pub const MAX_G: usize = 10;
 /// Length of the padded coordinate arrays of the element loop (a power of two above `N_DOF`).
 pub const PAD: usize = 64;
-const _: () = assert!(super::model::N_DOF <= PAD && PAD.is_power_of_two());
 
 /// Piecewise-linear, odd damper law with a fixed-size table (no heap in the time loop).
 #[derive(Debug, Clone, Copy, PartialEq)]

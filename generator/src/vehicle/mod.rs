@@ -41,23 +41,21 @@
 // Index loops over coordinates mirror the equations; iterator rewrites would obscure them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod criteria;
 pub mod elements;
 pub mod equilibrium;
 pub mod model;
 pub mod modes;
-pub mod normal_only;
 pub mod params;
-pub mod simple_contact;
 pub mod simulate;
 pub mod sweep;
 pub mod system;
 
 pub use equilibrium::Prepared;
 pub use params::Vehicle;
-pub use simple_contact::SimpleContact;
 pub use simulate::{Histories, Mechanism, Outcome, SimConfig, SimResult, WheelId};
 
-use crate::motion::DeckMotion;
+use crate::bridge::deck::DeckMotion;
 use crate::track::TrackParams;
 use crate::wheel_rail::WheelRail;
 

@@ -19,10 +19,11 @@
 use super::elements::{DamperLaw, Element, Kind, Law, PAD};
 use super::params::Vehicle;
 use crate::track::{RailOscillators, TrackParams};
+use crate::units::GRAVITY;
 use crate::wheel_rail::Side;
 
-/// Gravitational acceleration (m/s²).
-pub const GRAVITY: f64 = 9.81;
+const _: () = assert!(N_DOF <= PAD && PAD.is_power_of_two());
+
 /// Number of vehicle coordinates.
 pub const N_VEHICLE: usize = 31;
 /// Number of coordinates including the 16 rail coordinates.

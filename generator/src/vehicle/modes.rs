@@ -12,7 +12,7 @@
 
 use super::equilibrium::{residual, Prepared};
 use super::model::{dof, Model, N_DOF, N_VEHICLE, N_WHEELS};
-use super::normal_only::NormalOnly;
+use crate::contact::normal_only::NormalOnly;
 use crate::wheel_rail::WheelRail;
 use nalgebra::{DMatrix, SymmetricEigen};
 use std::io::Write;

@@ -9,6 +9,9 @@
 use super::VehicleError;
 use std::path::Path;
 
+/// Maximum number of knees of a damper curve (the element loop's fixed-size tables).
+pub const MAX_KNEES: usize = 6;
+
 /// Mass and principal inertias of a rigid body (kg, kg m²) and its CG height above the rail
 /// top (m; ignored for wheelsets, whose centre is at the contact's nominal radius).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -205,6 +208,17 @@ impl Vehicle {
         Self::from_json(text, name)
     }
 
+    /// What a command's `--vehicle` names: a JSON file if the name ends in `.json` or names a
+    /// file, else an embedded set ([`Vehicle::from_set`]).
+    pub fn load(name_or_path: &str) -> Result<Self, VehicleError> {
+        let p = Path::new(name_or_path);
+        if p.extension().is_some_and(|e| e == "json") || p.is_file() {
+            Self::from_file(p)
+        } else {
+            Self::from_set(name_or_path)
+        }
+    }
+
     /// The default set, `crh380a`.
     pub fn default_set() -> Self {
         Self::from_set("crh380a").expect("embedded set parses")
@@ -281,7 +295,7 @@ impl Vehicle {
                 .iter()
                 .filter_map(|(_, d)| d.as_ref().map(|d| &d.damper)),
         ) {
-            if c.knees.len() > super::elements::MAX_KNEES {
+            if c.knees.len() > MAX_KNEES {
                 return bad("damper", "too many knees");
             }
             let mut last = [0.0, 0.0];

@@ -14,7 +14,7 @@
 //! A run ends `Diverged` when any coordinate becomes non-finite or a body's displacement
 //! relative to the deck exceeds 1 m (rotations 1 rad); it never panics.
 //!
-//! Every step also feeds the standards' criteria ([`crate::criteria::Evaluator`]: `Y/Q`,
+//! Every step also feeds the standards' criteria ([`crate::vehicle::criteria::Evaluator`]: `Y/Q`,
 //! `dQ/Q0`, `sum Y`, overturning coefficient, with their windows), whose first exceedances and
 //! maxima the result carries. With `stop_at_lift` set, the run stops once every criterion of
 //! `stop_on` has been exceeded (by default the lift alone, at 28 mm): a criterion not exceeded
@@ -23,9 +23,11 @@
 use super::equilibrium::Prepared;
 use super::model::{dof, wheel_of, N_DOF, N_WHEELS};
 use super::system::CarSystem;
-use crate::criteria::{Criterion, CriterionRecord, CriterionSet, Evaluator, Location, Signals};
+use crate::bridge::deck::DeckMotion;
 use crate::integrate::Zhai;
-use crate::motion::DeckMotion;
+use crate::vehicle::criteria::{
+    Criterion, CriterionRecord, CriterionSet, Evaluator, Location, Signals,
+};
 use crate::wheel_rail::{Side, WheelRail};
 use std::io::Write;
 
@@ -52,7 +54,7 @@ pub struct SimConfig {
     /// Displacements `(coordinate, value)` added to the equilibrium at t = 0 (m, rad).
     pub initial_displacement: Vec<(usize, f64)>,
     /// Track irregularity under the wheels (none: perfect track).
-    pub irregularity: Option<std::sync::Arc<crate::irregularity::TrackIrregularity>>,
+    pub irregularity: Option<std::sync::Arc<crate::track::irregularity::TrackIrregularity>>,
 }
 
 impl Default for SimConfig {
@@ -62,7 +64,7 @@ impl Default for SimConfig {
             speed: 300.0 / 3.6,
             dt: 1e-4,
             tail: 2.0,
-            stop_at_lift: Some(0.028),
+            stop_at_lift: Some(super::criteria::DERAIL_LIFT),
             stop_on: CriterionSet::LIFT,
             evaluate_criteria: true,
             record_every: None,
@@ -310,7 +312,9 @@ impl<C: WheelRail> Prepared<'_, C> {
         let mut max_rel: f64 = 0.0;
         let mut outcome = Outcome::Completed;
         let mut step: u64 = 0;
-        let lift_limit = cfg.stop_at_lift.unwrap_or(crate::criteria::LIFT_LIMIT_M);
+        let lift_limit = cfg
+            .stop_at_lift
+            .unwrap_or(crate::vehicle::criteria::DERAIL_LIFT);
         let mut eval = Evaluator::new(&self.wheel_loads, self.speed, cfg.dt, lift_limit);
         let evaluate = cfg.evaluate_criteria || cfg.stop_on != CriterionSet::LIFT;
         loop {

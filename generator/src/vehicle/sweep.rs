@@ -61,18 +61,18 @@
 //! (`cargo test -p generator --test integration vehicle_sweep -- --ignored --nocapture`).
 
 use super::equilibrium::Prepared;
-use super::model::{dof, GRAVITY};
+use super::model::dof;
 use super::params::Vehicle;
 use super::simulate::{Outcome, SimConfig};
 use super::VehicleError;
-use crate::motion::DeckMotion;
+use crate::bridge::deck::DeckMotion;
 use crate::track::TrackParams;
+use crate::units::GRAVITY;
 use crate::wheel_rail::WheelRail;
 use std::f64::consts::PI;
 use std::io::Write;
 
-/// Wheel lift at which a sweep point counts as derailed (m): the flange height.
-pub const DERAILMENT_LIFT: f64 = 0.028;
+use super::criteria::DERAIL_LIFT;
 
 /// Sweep options.
 #[derive(Debug, Clone, PartialEq)]
@@ -118,7 +118,7 @@ pub struct SweepPoint {
     pub stopper_engaged: bool,
     /// Maximum wheel lift during the run (m).
     pub max_lift: f64,
-    /// A wheel lifted [`DERAILMENT_LIFT`] or the run diverged.
+    /// A wheel lifted [`DERAIL_LIFT`] or the run diverged.
     pub derailed: bool,
 }
 
@@ -197,7 +197,7 @@ pub fn sweep_point<C: WheelRail>(p: &Prepared<'_, C>, cfg: &SweepConfig, freq: f
     let sim = SimConfig {
         dt: cfg.dt,
         tail: 0.0,
-        stop_at_lift: Some(DERAILMENT_LIFT),
+        stop_at_lift: Some(DERAIL_LIFT),
         record_every: Some(every),
         ..SimConfig::default()
     };
@@ -215,7 +215,7 @@ pub fn sweep_point<C: WheelRail>(p: &Prepared<'_, C>, cfg: &SweepConfig, freq: f
     }
     let completed = matches!(r.outcome, Outcome::Completed);
     // (a NaN lift counts as derailed)
-    let below = r.max_lift < DERAILMENT_LIFT;
+    let below = r.max_lift < DERAIL_LIFT;
     let derailed = !completed || !below;
     let amplitude = if !derailed && hi >= lo {
         0.5 * (hi - lo)

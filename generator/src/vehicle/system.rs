@@ -10,10 +10,11 @@
 //! nothing is allocated.
 
 use super::model::{dof, wheel_index, Model, N_DOF, N_WHEELS};
+use crate::bridge::deck::DeckMotion;
+use crate::bridge::deck::DeckPose;
 use crate::integrate::SecondOrderSystem;
-use crate::irregularity::TrackIrregularity;
-use crate::motion::DeckMotion;
-use crate::track::{rail_base, DeckPose};
+use crate::track::irregularity::TrackIrregularity;
+use crate::track::rail_base;
 use crate::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 
 /// Rail head state under wheel `w` of a car of `model` in state `x`, `v` (one car's

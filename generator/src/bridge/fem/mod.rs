@@ -56,7 +56,7 @@ pub use band::{Band, Cholesky, NotPositiveDefinite};
 pub use modes::{Mode, ModeClass};
 pub use newmark::Newmark;
 
-use crate::track::DeckPose;
+use crate::bridge::deck::DeckPose;
 
 /// Errors of the finite-element bridge.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -529,7 +529,7 @@ impl FemBridge {
 
     /// Consistent nodal loads of gravity (self weight, g = 9.81 m/s², −z) of girder and piers.
     pub fn gravity_load(&self) -> Vec<f64> {
-        let g = crate::vehicle::model::GRAVITY;
+        let g = crate::units::GRAVITY;
         let mut f = vec![0.0; self.n];
         // Girder: uniform q = −ρAg along z: (w, w') loads q[L/2, L²/12, L/2, −L²/12], θ_y = −w'.
         for el in &self.girder {

@@ -9,7 +9,7 @@
 //! 2. Ground acceleration a_g (m/s²), optionally scaled by c = PGA_design / max|a_g|
 //!    ([`crate::records::Record::scaled_to_pga`]); the 8 ground IMs and the 8 IMs of the
 //!    absolute deck motion of the bridge SDOF ([`crate::bridge::deck_motion`],
-//!    [`crate::spectra::ims_of_deck`]). Deck SI = ∫ PSV dT over T = 0.10..2.50 s, 5 % damping,
+//!    [`crate::bridge::deck::ims_of_deck`]). Deck SI = ∫ PSV dT over T = 0.10..2.50 s, 5 % damping,
 //!    metres (the table's SI definition). The bridge damping defaults to the table's
 //!    (`header.bridge_damping`): alpha(f) was derived with it.
 //! 3. Fragility at f: `ln α(f)` and `β(f)` interpolated **linearly in f** between the two
@@ -44,8 +44,8 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::bake::{BakeError, BakedTable};
 use crate::bridge::{self, BridgeProperties, Equivalent, Sdof, SdofError};
+use crate::campaign::bake::{BakeError, BakedTable};
 use crate::plots::PlotError;
 use crate::records::manifest::csv_fields;
 use crate::records::{Record, RecordError};
@@ -612,7 +612,8 @@ pub fn assess_prepared(
         .filter(|_| table.entries[fit.upper].band_level.is_some());
     let mut out = Vec::with_capacity(records.len());
     for p in records {
-        let deck = spectra::ims_of_deck(&bridge::deck_motion(&bf.sdof, &p.record.acc, p.record.dt));
+        let deck =
+            bridge::deck::ims_of_deck(&bridge::deck_motion(&bf.sdof, &p.record.acc, p.record.dt));
         out.push(RecordAssessment {
             record: p.record.name.clone(),
             scale: p.scale,

@@ -7,12 +7,12 @@
 //! the Brier score `mean (p_f - outcome)²` (0 is perfect, 0.25 is what p_f = 0.5 everywhere
 //! scores on a balanced set).
 
-use crate::assess::fit_at;
-use crate::bake::BakedTable;
 use crate::bridge::{deck_motion, ims16, Sdof};
+use crate::campaign::bake::BakedTable;
+use crate::campaign::run::RunError;
 use crate::contact::NonlinearContact;
+use crate::products::assess::fit_at;
 use crate::records::Record;
-use crate::runner::RunError;
 use crate::track::TrackParams;
 use crate::vehicle::{Outcome, Prepared, SimConfig, Vehicle};
 use rayon::prelude::*;

@@ -22,6 +22,9 @@
 //! `Y_d = Y_b - H_r theta_b`, `Z_d^L = Z_b + L_r theta_b`, `Z_d^R = Z_b - L_r theta_b`.
 //! The convected-shape stiffness reduction `m_r beta v^2` (0.4-1.4 % at 300 km/h) is neglected.
 
+pub mod irregularity;
+
+use crate::bridge::deck::DeckPose;
 use crate::wheel_rail::Side;
 
 /// Track parameters: rail (CHN60) and fasteners (docs/PARAMETERS.md sections 2.1 and 2.2; SI
@@ -150,25 +153,6 @@ impl TrackParams {
         self.c_vertical = 0.0;
         self
     }
-}
-
-/// Motion of the deck beneath the track: lateral `Y_b`, vertical `Z_b`, roll `theta_b` and their
-/// rates (m, rad, m/s, rad/s). The SDOF's girder deck fills only the lateral components, its
-/// rail-level deck the roll too ([`crate::bridge::DeckModel`]); the finite-element bridge all.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct DeckPose {
-    /// Lateral displacement Y_b (m).
-    pub y: f64,
-    /// Vertical displacement Z_b (m).
-    pub z: f64,
-    /// Roll theta_b (rad).
-    pub theta: f64,
-    /// Lateral velocity (m/s).
-    pub vy: f64,
-    /// Vertical velocity (m/s).
-    pub vz: f64,
-    /// Roll rate (rad/s).
-    pub vtheta: f64,
 }
 
 /// Base of one rail: `(Y_d, Z_d, Y_d', Z_d')` (m, m/s) from the deck pose by paper eq. 5:

@@ -15,7 +15,11 @@
 //! * Bootstrap: records resampled with replacement (censoring status kept), refitted
 //!   `n_boot` times with a ChaCha8 generator seeded from the caller's seed, percentile bands.
 
-use crate::stats::{ln_norm_cdf, mean, nelder_mead_2d, norm_cdf, percentile, sample_std};
+pub mod stats;
+
+use crate::fragility::stats::{
+    ln_norm_cdf, mean, nelder_mead_2d, norm_cdf, percentile, sample_std,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -54,7 +58,7 @@ impl Lognormal {
 
     /// The intensity at which `p_f` equals `p`: `alpha exp(beta Phi^-1(p))`.
     pub fn quantile(&self, p: f64) -> f64 {
-        (self.ln_alpha + self.beta * crate::stats::norm_ppf(p)).exp()
+        (self.ln_alpha + self.beta * crate::fragility::stats::norm_ppf(p)).exp()
     }
 }
 
@@ -158,11 +162,12 @@ pub fn fit_mle(obs: &[Observation]) -> Result<Lognormal, FitError> {
 }
 
 /// Which estimator to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 pub enum Estimator {
     /// The paper's moment formulas (censored records ignored).
     Moments,
     /// Maximum likelihood with right censoring.
+    #[value(name = "mle")]
     MaxLikelihood,
 }
 

@@ -16,9 +16,9 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::campaign::report::opt;
 use crate::fragility::{fit_piecewise_linear, PiecewiseLinear};
 use crate::plots::{grid_charts, Chart, PlotError, Series, PALETTE};
-use crate::report::opt;
 
 /// Why a comparison could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -477,7 +477,7 @@ pub fn compare(specs: &[(String, PathBuf)], out: &Path) -> Result<String, Sensit
 mod tests {
     use super::*;
 
-    use crate::report::FRAGILITY_CSV_HEADER as HEADER;
+    use crate::campaign::report::FRAGILITY_CSV_HEADER as HEADER;
 
     fn csv(rows: &[(f64, usize, f64, f64, f64)]) -> String {
         let mut s = format!("{HEADER}\n");

@@ -84,15 +84,7 @@ pub enum ConfigError {
     BridgeNothingToDo,
 }
 
-/// A number as a person reads it in a message: plain decimals for moderate magnitudes,
-/// exponent notation otherwise (1e308, not 309 digits).
-pub fn num(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+pub use crate::units::num;
 
 /// Checks a positive finite value.
 pub fn positive(name: &'static str, value: f64) -> Result<f64, ConfigError> {
@@ -108,10 +100,7 @@ pub fn positive(name: &'static str, value: f64) -> Result<f64, ConfigError> {
 /// leave the range a ground motion can have (and, near the f64 range, overflow).
 pub const MAX_PGA_MPS2: f64 = records::MAX_ABS_ACC_MPS2;
 
-/// Largest bridge SDOF frequency accepted (Hz). The lateral frequencies of railway pier-girder
-/// systems lie between about 0.5 and 5 Hz (the campaign's range); 100 Hz is far above any, and
-/// bounds omega^2 = (2 pi f)^2 so that the deck response stays finite.
-pub const MAX_BRIDGE_FREQ_HZ: f64 = 100.0;
+pub use crate::bridge::MAX_BRIDGE_FREQ_HZ;
 
 /// Checks a finite value in `lo ..= hi` (`unit` names the unit in the message; NaN fails).
 pub fn in_range(
@@ -146,21 +135,21 @@ pub fn bridge_freq(name: &'static str, value: f64) -> Result<f64, ConfigError> {
     in_range(name, value, 0.0, MAX_BRIDGE_FREQ_HZ, "Hz")
 }
 
-/// Checks a positive train speed (km/h) of at most [`crate::runner::MAX_SPEED_KMH`].
+/// Checks a positive train speed (km/h) of at most [`crate::campaign::run::MAX_SPEED_KMH`].
 pub fn speed_kmh(name: &'static str, value: f64) -> Result<f64, ConfigError> {
     in_range(
         name,
         value,
         f64::MIN_POSITIVE,
-        crate::runner::MAX_SPEED_KMH,
+        crate::campaign::run::MAX_SPEED_KMH,
         "km/h",
     )
 }
 
-/// Checks a positive run duration (s) of at most [`crate::runner::MAX_TAIL_S`].
+/// Checks a positive run duration (s) of at most [`crate::campaign::run::MAX_TAIL_S`].
 pub fn duration_s(name: &'static str, value: f64) -> Result<f64, ConfigError> {
     positive(name, value)?;
-    in_range(name, value, 0.0, crate::runner::MAX_TAIL_S, "s")
+    in_range(name, value, 0.0, crate::campaign::run::MAX_TAIL_S, "s")
 }
 
 /// Checks a damping ratio in [0, 1).

@@ -1,10 +1,10 @@
 //! The pictures of a campaign (SVG): CV of the 16 IMs against frequency, fragility curves, the
 //! cloud map p_f(f, SI), IDA curves, critical SI per record with the mean-SI_L rule.
 
+use crate::campaign::settings::{CampaignFile, RunError};
 use crate::campaign::{FrequencyStats, PairKey, PairResult, DECK_SI, IM_NAMES};
 use crate::fragility::PiecewiseLinear;
 use crate::plots::{grid_charts, line_chart, Chart, PlotError, Series, PALETTE};
-use crate::runner::{CampaignFile, RunError};
 use plotters::prelude::*;
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -4,17 +4,25 @@
 //! The engine is independent of the physics: it takes a [`PairModel`] that gives, for a pair,
 //! the 16 intensity measures at unit PGA (1 m/s²; the bridge is linear, so every IM scales with
 //! the PGA) and the outcome of one simulation at a given PGA. The real model (records, bridge,
-//! vehicle, contact) is wired in `crate::run_campaign`; tests use toy models.
+//! vehicle, contact) is wired in [`run`]; tests use toy models.
 //!
 //! Determinism: every pair's result depends only on its inputs; results are keyed by
 //! `(record index, frequency index)` and reduced in key order, so the outputs are the same
 //! bytes whatever the thread count, the completion order, the shard split or an interruption.
 
-use crate::checkpoint::{Checkpoint, CheckpointError};
-use crate::criteria::Criterion;
+pub mod bake;
+pub mod checkpoint;
+pub mod ida;
+pub mod plots;
+pub mod report;
+pub mod run;
+pub mod settings;
+
+use crate::campaign::checkpoint::{Checkpoint, CheckpointError};
+use crate::campaign::ida::{run_ida, IdaResult, IdaSettings, RunSummary};
+use crate::fragility::stats;
 use crate::fragility::{self, Bootstrap, Estimator, Lognormal, Observation};
-use crate::ida::{run_ida, IdaResult, IdaSettings, RunSummary};
-use crate::stats;
+use crate::vehicle::criteria::Criterion;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -460,7 +468,7 @@ pub fn open_checkpoint_for(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ida::Search;
+    use crate::campaign::ida::Search;
 
     /// Toy physics: critical PGA = c_r / (1 + 0.3 f) with a record factor; IMs proportional.
     struct Toy;
@@ -602,7 +610,7 @@ mod tests {
         fn simulate(&self, k: PairKey, pga: f64) -> RunSummary {
             self.0.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
             let lift = Toy.simulate(k, pga);
-            let mut set = crate::criteria::CriterionSet(0);
+            let mut set = crate::vehicle::criteria::CriterionSet(0);
             if lift.derailed {
                 set.insert(Criterion::Lift);
             }

@@ -15,7 +15,7 @@ pub struct DeckMotion {
     pub lateral_vel: Vec<f64>,
     /// Absolute lateral acceleration (m/s²).
     pub lateral_acc: Vec<f64>,
-    /// Roll θ_b of the girder (rad, sign of [`crate::track::DeckPose`]); empty: no roll.
+    /// Roll θ_b of the girder (rad, sign of [`DeckPose`]); empty: no roll.
     pub roll: Vec<f64>,
     /// Roll rate (rad/s), as long as `roll`.
     pub roll_vel: Vec<f64>,
@@ -54,7 +54,7 @@ impl DeckMotion {
         }
         let x = t / self.dt;
         // x >= 0 here, so truncation = floor (without the libm call)
-        let i = crate::contact::profile::index_of(x);
+        let i = crate::grid::index_of(x);
         if i + 1 >= n {
             return DeckSample {
                 y: self.lateral[n - 1],
@@ -77,6 +77,30 @@ impl DeckMotion {
             vtheta,
         }
     }
+}
+
+/// Motion of the deck beneath the track: lateral `Y_b`, vertical `Z_b`, roll `theta_b` and their
+/// rates (m, rad, m/s, rad/s). The SDOF's girder deck fills only the lateral components, its
+/// rail-level deck the roll too ([`crate::bridge::DeckModel`]); the finite-element bridge all.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DeckPose {
+    /// Lateral displacement Y_b (m).
+    pub y: f64,
+    /// Vertical displacement Z_b (m).
+    pub z: f64,
+    /// Roll theta_b (rad).
+    pub theta: f64,
+    /// Lateral velocity (m/s).
+    pub vy: f64,
+    /// Vertical velocity (m/s).
+    pub vz: f64,
+    /// Roll rate (rad/s).
+    pub vtheta: f64,
+}
+
+/// The intensity measures ([`crate::spectra::ims_deck`]) of a deck's lateral motion.
+pub fn ims_of_deck(deck: &DeckMotion) -> crate::spectra::Ims {
+    crate::spectra::ims_deck(&deck.lateral_acc, &deck.lateral_vel, &deck.lateral, deck.dt)
 }
 
 #[cfg(test)]

@@ -114,7 +114,7 @@ pub fn cv_ranking_text(stats: &[FrequencyStats]) -> String {
     s
 }
 
-/// Header of [`fragility_csv`] (read back by [`crate::sensitivity`]).
+/// Header of [`fragility_csv`] (read back by [`crate::products::sensitivity`]).
 pub const FRAGILITY_CSV_HEADER: &str = "freq_hz,n_records,n_censored,n_non_monotonic,n_diverged,mean_si_l_m,ln_alpha,beta,alpha_m,mle_ln_alpha,mle_beta,boot_ln_alpha_lo,boot_ln_alpha_hi,boot_beta_lo,boot_beta_hi,boot_level";
 
 /// The fragility per frequency: moment fit (baked), MLE, bootstrap bands, counts.

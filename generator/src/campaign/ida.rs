@@ -21,7 +21,7 @@
 //! non-monotonic: the linear search checks `monotonic_check` further grid steps after the
 //! critical one.
 
-use crate::criteria::{Criterion, CriterionSet};
+use crate::vehicle::criteria::{Criterion, CriterionSet};
 use serde::{Deserialize, Serialize};
 
 /// How the critical grid PGA is searched.
@@ -54,13 +54,18 @@ pub struct IdaSettings {
     pub monotonic_check: u32,
 }
 
+/// Grid steps per stride of the default bracketed search (3.2 m/s² on the 0.1 m/s² grid).
+pub const DEFAULT_STRIDE: u32 = 32;
+
 impl Default for IdaSettings {
     fn default() -> Self {
         IdaSettings {
             start: 1.0,
             step: 0.1,
             cap: 20.0,
-            search: Search::Bracket { stride: 32 },
+            search: Search::Bracket {
+                stride: DEFAULT_STRIDE,
+            },
             refine: None,
             monotonic_check: 0,
         }

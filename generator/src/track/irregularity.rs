@@ -190,7 +190,7 @@ impl TrackIrregularity {
         }
         let u = x / self.dx;
         // u >= 0 here (x >= 0, dx > 0), so truncation = floor (without the libm call)
-        let i = crate::contact::profile::index_of(u);
+        let i = crate::grid::index_of(u);
         if i + 1 >= n {
             return [0.0; 4];
         }

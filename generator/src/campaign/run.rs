@@ -2,303 +2,27 @@
 //! with nonlinear contact, through the engine of [`crate::campaign`], with checkpoint, shards,
 //! progress, reports, plots and baked tables.
 
-use crate::bake::{self, BakedTable, TableHeader};
 use crate::bridge::{ims16, table1_deck_motion, DeckModel, Sdof, DEFAULT_RAIL_HEIGHT};
-use crate::campaign::{self, all_pairs, PairKey, PairModel, PairResult, ReduceSettings, Shard};
-use crate::checkpoint::{read_entries, CheckpointError};
+use crate::campaign::bake::{self, BakedTable, TableHeader};
+use crate::campaign::checkpoint::read_entries;
+use crate::campaign::ida::RunSummary;
+use crate::campaign::report;
+use crate::campaign::settings::{io, is_lift_only};
+pub use crate::campaign::settings::{
+    CampaignFile, CampaignSettings, RecordSource, RunError, DT_RANGE_S, MAX_BOOTSTRAP, MAX_FREQS,
+    MAX_PGA_STEPS, MAX_SPEED_KMH, MAX_TAIL_S, MAX_THREADS,
+};
+use crate::campaign::{self, all_pairs, PairKey, PairModel, PairResult, Shard};
 use crate::contact::{ContactConfig, NonlinearContact};
-use crate::criteria::{Criterion, CriterionSet};
-use crate::ida::{IdaSettings, RunSummary};
-use crate::irregularity::{IrregularitySettings, TrackIrregularity};
 use crate::records::{self, ComponentChoice, Record};
-use crate::report;
+use crate::track::irregularity::TrackIrregularity;
 use crate::track::TrackParams;
+use crate::vehicle::criteria::{Criterion, CriterionSet};
 use crate::vehicle::{Prepared, SimConfig, Vehicle};
-use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-
-/// Where the ground motions come from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub enum RecordSource {
-    /// The built-in synthetic suite (22 motions).
-    Builtin,
-    /// A folder with a MANIFEST.csv (or record files), first component or both.
-    Folder {
-        /// The folder.
-        path: PathBuf,
-        /// Both horizontal components (44 for the FEMA set) instead of the first.
-        both: bool,
-    },
-}
-
-/// Everything that determines a campaign's results (hashed into the checkpoint header).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CampaignSettings {
-    /// Ground motions.
-    pub records: RecordSource,
-    /// Use only the first `n` records (none: all).
-    pub max_records: Option<usize>,
-    /// Truncate each record to this duration (s), for quick runs (none: whole records).
-    pub max_duration: Option<f64>,
-    /// Bridge frequencies (Hz).
-    pub freqs: Vec<f64>,
-    /// Bridge SDOF damping ratio.
-    pub bridge_damping: f64,
-    /// Train speed (km/h).
-    pub speed_kmh: f64,
-    /// Vehicle: a set name (`crh380a`, `zhai-passenger`) or a JSON file.
-    pub vehicle: String,
-    /// Track irregularity (none: perfect track).
-    pub irregularity: Option<IrregularitySettings>,
-    /// IDA settings.
-    pub ida: IdaSettings,
-    /// Integration step (s).
-    pub dt: f64,
-    /// Free-vibration tail after each record (s).
-    pub tail: f64,
-    /// Derailment criterion: maximum wheel lift (m).
-    pub criterion: f64,
-    /// Reduction (fit of record, bootstrap).
-    pub reduce: ReduceSettings,
-    /// Deck motion imposed on the track (not written for the paper's girder deck, so that its
-    /// settings and checkpoint key are those of a campaign without this field).
-    #[serde(default, skip_serializing_if = "DeckModel::is_girder")]
-    pub deck_model: DeckModel,
-    /// Rail top above the pier top (m) for [`DeckModel::RailLevel`] (none: the default
-    /// [`crate::bridge::DEFAULT_RAIL_HEIGHT`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rail_height: Option<f64>,
-    /// Derailment criteria, canonical order, the first baked and reported as the campaign's
-    /// (not written for the lift alone, so that such a campaign's settings and checkpoint key
-    /// are those of a campaign without this field).
-    #[serde(default = "lift_only", skip_serializing_if = "is_lift_only")]
-    pub criteria: Vec<Criterion>,
-}
-
-fn lift_only() -> Vec<Criterion> {
-    vec![Criterion::Lift]
-}
-
-fn is_lift_only(c: &[Criterion]) -> bool {
-    c == [Criterion::Lift]
-}
-
-impl Default for CampaignSettings {
-    /// The paper's campaign on the built-in suite: 0.5..5.0 Hz step 0.25 Hz, 5 % bridge damping,
-    /// crh380a at 300 km/h, perfect track, IDA from 1.0 m/s² by 0.1 m/s² to 20 m/s² (bracketed
-    /// search), dt = 0.1 ms, 2 s tail, 28 mm.
-    fn default() -> Self {
-        CampaignSettings {
-            records: RecordSource::Builtin,
-            max_records: None,
-            max_duration: None,
-            freqs: (0..19).map(|i| 0.5 + 0.25 * i as f64).collect(),
-            bridge_damping: 0.05,
-            speed_kmh: 300.0,
-            vehicle: "crh380a".into(),
-            irregularity: None,
-            ida: IdaSettings::default(),
-            dt: 1e-4,
-            tail: 2.0,
-            criterion: 0.028,
-            reduce: ReduceSettings::default(),
-            deck_model: DeckModel::Girder,
-            rail_height: None,
-            criteria: lift_only(),
-        }
-    }
-}
-
-/// Most bridge frequencies a campaign may have (the paper's campaign has 19).
-pub const MAX_FREQS: usize = 1000;
-/// Most PGA grid steps from the start to the cap (the paper's grid 1.0..20.0 by 0.1 has 190).
-pub const MAX_PGA_STEPS: f64 = 100_000.0;
-/// Most bootstrap resamples.
-pub const MAX_BOOTSTRAP: usize = 1_000_000;
-/// Most worker threads.
-pub const MAX_THREADS: usize = 1024;
-/// Fastest train speed accepted (km/h): the wheel-rail speed record is 574.8 km/h.
-pub const MAX_SPEED_KMH: f64 = 600.0;
-/// Integration step bounds (s): the contact needs at most 1 ms; below 1 µs a run would take
-/// ten thousand times the default's steps for nothing.
-pub const DT_RANGE_S: (f64, f64) = (1e-6, 1e-3);
-/// Longest free-vibration tail after a record (s).
-pub const MAX_TAIL_S: f64 = 600.0;
-
-impl CampaignSettings {
-    /// Checks every number before any work is sized by it (grids, durations, counts); NaN and
-    /// infinities are refused by name. Called on the command line's settings and again on the
-    /// settings read back from a shard's `campaign.json`.
-    pub fn validate(&self) -> Result<(), RunError> {
-        use crate::config::num;
-        let bad = |m: String| Err(RunError::Invalid(m));
-        let within = |v: f64, lo: f64, hi: f64| v >= lo && v <= hi;
-        if self.freqs.is_empty() || self.freqs.len() > MAX_FREQS {
-            return bad(format!(
-                "{} bridge frequencies: a campaign needs 1 ..= {MAX_FREQS}",
-                self.freqs.len()
-            ));
-        }
-        if let Some(f) = self
-            .freqs
-            .iter()
-            .find(|f| !within(**f, f64::MIN_POSITIVE, crate::config::MAX_BRIDGE_FREQ_HZ))
-        {
-            return bad(format!(
-                "bridge frequency {} Hz: must be positive and at most {} Hz",
-                num(*f),
-                crate::config::MAX_BRIDGE_FREQ_HZ
-            ));
-        }
-        if self.max_records == Some(0) {
-            return bad("--max-records must be at least 1".into());
-        }
-        if let Some(d) = self.max_duration {
-            if !(d > 0.0 && d.is_finite()) {
-                return bad(format!(
-                    "--max-duration = {} s: must be positive and finite",
-                    num(d)
-                ));
-            }
-        }
-        if !(0.0..1.0).contains(&self.bridge_damping) {
-            return bad(format!(
-                "bridge damping {} must be in [0, 1)",
-                self.bridge_damping
-            ));
-        }
-        if !within(self.speed_kmh, f64::MIN_POSITIVE, MAX_SPEED_KMH) {
-            return bad(format!(
-                "speed {} km/h must be positive and at most {MAX_SPEED_KMH} km/h",
-                num(self.speed_kmh)
-            ));
-        }
-        let ida = &self.ida;
-        let max_pga = records::MAX_ABS_ACC_MPS2;
-        if !(within(ida.start, f64::MIN_POSITIVE, max_pga)
-            && within(ida.cap, ida.start, max_pga)
-            && ida.step > 0.0
-            && ida.step.is_finite())
-        {
-            return bad(format!(
-                "PGA grid start {} step {} cap {} m/s2: need 0 < start <= cap <= {max_pga} m/s2 \
-                 (100 g) and a positive finite step",
-                num(ida.start),
-                num(ida.step),
-                num(ida.cap)
-            ));
-        }
-        let steps = (ida.cap - ida.start) / ida.step;
-        if steps.is_nan() || steps > MAX_PGA_STEPS {
-            return bad(format!(
-                "PGA grid start {} step {} cap {} m/s2 has {} steps, more than {MAX_PGA_STEPS}",
-                num(ida.start),
-                num(ida.step),
-                num(ida.cap),
-                num(steps.floor())
-            ));
-        }
-        if let crate::ida::Search::Bracket { stride: 0 } = ida.search {
-            return bad("the bracketed search needs a stride of at least 1 step".into());
-        }
-        if let Some(tol) = ida.refine {
-            // below step / 2^30 the bisection would stop on rounding, not on the tolerance
-            if !(tol < ida.step && tol >= ida.step * 2f64.powi(-30)) {
-                return bad(format!(
-                    "--refine = {} m/s2: must be below the step {} and at least step / 2^30",
-                    num(tol),
-                    num(ida.step)
-                ));
-            }
-        }
-        if !within(self.dt, DT_RANGE_S.0, DT_RANGE_S.1) {
-            return bad(format!(
-                "integration step {} s must be in {} ..= {} s",
-                num(self.dt),
-                DT_RANGE_S.0,
-                DT_RANGE_S.1
-            ));
-        }
-        if !within(self.tail, 0.0, MAX_TAIL_S) {
-            return bad(format!(
-                "tail {} s must be in 0 ..= {MAX_TAIL_S} s",
-                num(self.tail)
-            ));
-        }
-        if !(self.criterion > 0.0 && self.criterion.is_finite()) {
-            return bad(format!(
-                "wheel-lift criterion {} m must be positive",
-                self.criterion
-            ));
-        }
-        let set = CriterionSet::of(&self.criteria);
-        if self.criteria.is_empty() || set.members() != self.criteria {
-            return bad(format!(
-                "criteria {:?}: need at least one, each once, in the order lift, yq, unloading, \
-                 track-shift, overturning, any",
-                self.criteria
-            ));
-        }
-        let r = &self.reduce;
-        if r.n_boot > MAX_BOOTSTRAP {
-            return bad(format!(
-                "--bootstrap {} exceeds {MAX_BOOTSTRAP} resamples",
-                r.n_boot
-            ));
-        }
-        if !(r.level > 0.0 && r.level < 1.0) {
-            return bad(format!(
-                "bootstrap confidence level {} must be in (0, 1)",
-                r.level
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// Campaign errors.
-#[derive(Debug, thiserror::Error)]
-pub enum RunError {
-    /// Reading the records.
-    #[error(transparent)]
-    Records(#[from] records::RecordError),
-    /// The vehicle.
-    #[error(transparent)]
-    Vehicle(#[from] crate::vehicle::VehicleError),
-    /// The contact model.
-    #[error("contact model: {0}")]
-    Contact(String),
-    /// The checkpoint.
-    #[error(transparent)]
-    Checkpoint(#[from] CheckpointError),
-    /// Baking.
-    #[error(transparent)]
-    Bake(#[from] bake::BakeError),
-    /// Plotting.
-    #[error(transparent)]
-    Plot(#[from] crate::plots::PlotError),
-    /// I/O.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
-    },
-    /// Invalid settings or inputs.
-    #[error("{0}")]
-    Invalid(String),
-}
-
-fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
-    move |source| RunError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
 
 /// The records of a campaign, scaled to PGA = 1 m/s² (and truncated if asked).
 pub fn load_records(s: &CampaignSettings) -> Result<Vec<Record>, RunError> {
@@ -353,34 +77,6 @@ fn hex(b: &[u8]) -> String {
     b.iter().map(|x| format!("{x:02x}")).collect()
 }
 
-fn load_vehicle(name: &str) -> Result<Vehicle, RunError> {
-    let p = Path::new(name);
-    Ok(
-        if p.extension().is_some_and(|e| e == "json") || p.is_file() {
-            Vehicle::from_file(p)?
-        } else {
-            Vehicle::from_set(name)?
-        },
-    )
-}
-
-/// The description of a campaign written beside its checkpoint (`campaign.json`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CampaignFile {
-    /// Settings.
-    pub settings: CampaignSettings,
-    /// Record names in campaign order.
-    pub record_names: Vec<String>,
-    /// Hash of the records.
-    pub records_sha256: String,
-    /// Name of the vehicle set.
-    pub vehicle_name: String,
-    /// Hash of settings, records, vehicle parameters and program version (the checkpoint key).
-    pub settings_hash: String,
-    /// The shard this folder holds.
-    pub shard: Shard,
-}
-
 /// Prepared inputs of a campaign.
 pub struct Inputs {
     /// Records at PGA 1 m/s².
@@ -401,9 +97,8 @@ pub struct Inputs {
 pub fn prepare_inputs(s: &CampaignSettings, shard: Shard) -> Result<Inputs, RunError> {
     s.validate()?;
     let records = load_records(s)?;
-    let vehicle = load_vehicle(&s.vehicle)?;
-    let contact = NonlinearContact::new(&ContactConfig::default())
-        .map_err(|e| RunError::Contact(e.to_string()))?;
+    let vehicle = Vehicle::load(&s.vehicle)?;
+    let contact = NonlinearContact::new(&ContactConfig::default())?;
     let track = match s.deck_model {
         DeckModel::Girder => TrackParams::default(),
         DeckModel::RailLevel => {
@@ -819,7 +514,7 @@ pub fn finish(
         )
         .map_err(io(&mp))?;
     }
-    crate::campaign_plots::all(out, file, results, &stats, &si_grid, rule.as_ref())?;
+    crate::campaign::plots::all(out, file, results, &stats, &si_grid, rule.as_ref())?;
     let mut summary = summary_text(file, results, &stats, &eq);
     if !is_lift_only(&s.criteria) {
         summary.push_str(&criteria_outputs(file, results, &out.join("criteria"))?);

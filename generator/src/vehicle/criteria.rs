@@ -43,8 +43,9 @@ pub const UNLOADING_LIMIT: f64 = 0.6;
 pub const OVERTURNING_LIMIT: f64 = 0.8;
 /// Duration over which the Chinese practice requires a limit to be exceeded (s).
 pub const HOLD_DURATION_S: f64 = 0.05;
-/// The paper's wheel-lift limit (m).
-pub const LIFT_LIMIT_M: f64 = 0.028;
+/// The paper's derailment criterion: the largest wheel lift a run may reach (m), the flange
+/// height (docs/METHOD.md section 5.6). Every command and the campaign use this one value.
+pub const DERAIL_LIFT: f64 = 0.028;
 
 /// Prud'homme's limit of the track-shifting force of a wheelset with static axle load `p0`
 /// (N): `10 kN + P0 / 3`.

@@ -9,7 +9,7 @@
 //!   -> sensor: counts = clamp(round(a / lsb), ±full scale), full scale = floor(clip / lsb)
 //!   -> Evaluator::push per sample, queue drained after every sample, each message
 //!      COBS-framed into the byte stream a device would send
-//!   -> the stream decoded back (crate::decode) into the alarm timeline
+//!   -> the stream decoded back (crate::products::decode) into the alarm timeline
 //! ```
 //!
 //! The per-sample running SI and p_f of the plot and CSV come from the evaluator's own
@@ -63,7 +63,7 @@ use firmware_core::{
 };
 
 use crate::bridge::{self, Sdof};
-use crate::decode::{self, Frame};
+use crate::products::decode::{self, Frame};
 use crate::records::Record;
 
 /// Where the campaign writes the baked table, relative to the workspace root.
