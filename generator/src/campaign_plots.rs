@@ -242,6 +242,7 @@ pub fn all(
                     .styled((200, 0, 0), 2),
                 ))
                 .collect(),
+            colorbar: None,
         })
         .collect();
     grid_charts(&out.join("ida.svg"), &charts, (520, 420))?;

@@ -742,6 +742,7 @@ absolute deck acceleration. The SVG shows ground and deck PSA side by side."
                 log_x: true,
                 log_y: false,
                 series: vec![Series::new("ground", t, &psa(&sd))],
+                colorbar: None,
             }];
             if let (Some(d), Some(b)) = (&deck_sd, cfg.bridge) {
                 charts.push(Chart {
@@ -751,6 +752,7 @@ absolute deck acceleration. The SVG shows ground and deck PSA side by side."
                     log_x: true,
                     log_y: false,
                     series: vec![Series::new("deck", t, &psa(d)).styled((214, 39, 40), 2)],
+                    colorbar: None,
                 });
             }
             plots::grid_charts(p, &charts, (800, 560))?;

@@ -432,6 +432,7 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
             log_x: false,
             log_y: false,
             series: si,
+            colorbar: None,
         },
         Chart {
             title: "Change of the median alpha against the reference".into(),
@@ -440,6 +441,7 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
             log_x: false,
             log_y: false,
             series: ratio_s,
+            colorbar: None,
         },
         Chart {
             title: "Dispersion beta".into(),
@@ -448,6 +450,7 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
             log_x: false,
             log_y: false,
             series: beta,
+            colorbar: None,
         },
     ];
     grid_charts(path, &charts, (700, 520))?;

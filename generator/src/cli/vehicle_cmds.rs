@@ -25,6 +25,7 @@ fn time_chart(title: &str, y: &str, series: Vec<Series>) -> Chart {
         log_x: false,
         log_y: false,
         series,
+        colorbar: None,
     }
 }
 

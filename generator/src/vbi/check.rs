@@ -317,6 +317,7 @@ pub fn plot_excitation(
                 Series::new("FE lateral", &t, &y).styled((31, 119, 180), 1),
                 Series::new("FE vertical", &t, &z).styled((44, 160, 44), 1),
             ],
+            colorbar: None,
         });
     }
     grid_charts(path, &charts, (700, 450))
