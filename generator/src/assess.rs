@@ -46,7 +46,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bake::{BakeError, BakedTable};
 use crate::bridge::{self, BridgeProperties, Equivalent, Sdof, SdofError};
-use crate::plots::PlotError;
+use crate::plots::{Axis, PlotError};
 use crate::records::manifest::csv_fields;
 use crate::records::{Record, RecordError};
 use crate::spectra::{self, Ims};
@@ -1045,14 +1045,14 @@ fn draw_cloud_map(
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(f0..f1, l0..l1)
+        .build_cartesian_2d(Axis::new(false, f0, f1), Axis::new(true, l0, l1))
         .map_err(|e| be(&e))?;
-    let fmt_y = |v: &f64| format!("{:.3}", 10f64.powf(*v));
     ctx.configure_mesh()
         .disable_mesh()
         .x_desc("bridge lateral frequency f (Hz)")
         .y_desc("deck SI (m)")
-        .y_label_formatter(&fmt_y)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
         .draw()
         .map_err(|e| be(&e))?;
     let (nf, ns) = (80usize, 60usize);
@@ -1119,19 +1119,18 @@ fn draw_cloud_map(
     .map_err(|e| be(&e))?;
     // Colour bar.
     let mut cb = ChartBuilder::on(&bar)
-        .margin_top(50)
+        .margin_top(36)
         .margin_bottom(52)
-        .margin_right(25)
-        .y_label_area_size(55)
-        .build_cartesian_2d(0.0..1.0, 0.0..1.0)
+        .margin_left(8)
+        .set_label_area_size(LabelAreaPosition::Right, 62)
+        .build_cartesian_2d(0.0..1.0, Axis::new(false, 0.0, 1.0))
         .map_err(|e| be(&e))?;
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
         .y_desc("p_f")
-        .y_labels(6)
-        .y_label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 15))
+        .y_label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
         .draw()
         .map_err(|e| be(&e))?;
     cb.draw_series((0..100).map(|k| {

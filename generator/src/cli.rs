@@ -22,6 +22,7 @@ mod compare;
 mod deck;
 mod decode;
 mod replay;
+mod replot;
 mod vehicle_cmds;
 mod verify;
 
@@ -66,6 +67,9 @@ pub enum CliError {
     /// A sensitivity comparison failed.
     #[error("comparison failed")]
     Compare(#[from] crate::sensitivity::SensitivityError),
+    /// A campaign folder could not be replotted.
+    #[error("replot failed")]
+    Replot(#[from] crate::replot::ReplotError),
     /// The finite-element bridge or the coupled train-bridge model failed.
     #[error("vehicle-bridge model failed")]
     Vbi(#[from] crate::vbi::VbiError),
@@ -146,6 +150,8 @@ pub enum Command {
     Merge(campaign::MergeArgs),
     /// Compares the fragility of several campaigns (sensitivity to speed, irregularity...).
     Compare(compare::CompareArgs),
+    /// Redraws a finished campaign's plots from its saved CSV files (no simulation).
+    Replot(replot::ReplotArgs),
     /// One simulation of the vehicle on a bridge deck under a scaled ground motion.
     Simulate(vehicle_cmds::SimulateArgs),
     /// Frequency sweep of the vehicle under sinusoidal lateral rail excitation.
@@ -176,6 +182,7 @@ impl Cli {
             Command::Verify(a) => verify::run(a),
             Command::Merge(a) => campaign::run_merge(a),
             Command::Compare(a) => compare::run(a),
+            Command::Replot(a) => replot::run(a),
             Command::Simulate(a) => vehicle_cmds::run_simulate(a),
             Command::Sweep(a) => vehicle_cmds::run_sweep(a),
             Command::Modes(a) => vehicle_cmds::run_modes(a),

@@ -24,6 +24,7 @@ pub mod motion;
 pub mod plots;
 pub mod records;
 pub mod replay;
+pub mod replot;
 pub mod report;
 pub mod runner;
 pub mod sensitivity;

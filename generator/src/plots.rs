@@ -56,6 +56,8 @@ pub struct Series {
     pub width: u32,
     /// Dashed stroke (solid otherwise).
     pub dashed: bool,
+    /// A dot at every point (for curves through few points).
+    pub markers: bool,
 }
 
 impl Series {
@@ -67,6 +69,7 @@ impl Series {
             color: None,
             width: 2,
             dashed: false,
+            markers: false,
         }
     }
 
@@ -80,6 +83,12 @@ impl Series {
     /// Same series drawn dashed.
     pub fn dashed(mut self) -> Series {
         self.dashed = true;
+        self
+    }
+
+    /// Same series with a dot at every point.
+    pub fn with_markers(mut self) -> Series {
+        self.markers = true;
         self
     }
 }
@@ -195,9 +204,9 @@ const MAX_TICKS: usize = 12;
 
 /// Ticks of a logarithmic axis from `lo` to `hi` (data units, both positive): the values 1, 2
 /// and 5 times a power of ten inside the range; when these are more than 12, the powers of ten
-/// alone (every second, third, ... if still more than 12); when fewer than two fall inside,
-/// the multiples 1..9 of the powers of ten, and failing that [`linear_ticks`]. Empty for a
-/// range that is not positive and increasing.
+/// alone (every second, third, ... if still more than 12); when fewer than three fall inside,
+/// the multiples 1..9 of the powers of ten (if at most 12 of them do), and failing that
+/// [`linear_ticks`]. Empty for a range that is not positive and increasing.
 pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     if !(lo > 0.0 && hi > lo && hi.is_finite()) {
         return Vec::new();
@@ -216,12 +225,15 @@ pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
         let every = decades.len().div_ceil(MAX_TICKS);
         return decades.into_iter().step_by(every).collect();
     }
-    if ticks.len() >= 2 {
+    if ticks.len() >= 3 {
         return ticks;
     }
-    let ticks = pick(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
-    if ticks.len() >= 2 {
+    let finer = pick(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    if finer.len() > MAX_TICKS {
         return ticks;
+    }
+    if finer.len() >= 2 {
+        return finer;
     }
     linear_ticks(lo, hi)
 }
@@ -287,7 +299,7 @@ fn check_svg(path: &Path) -> Result<(), PlotError> {
     }
 }
 
-/// Draws one chart into an SVG file of 900 x 600 pixels.
+/// Draws one chart into an SVG file, axes 900 x 600 pixels (wider by the legend).
 pub fn line_chart(
     path: &Path,
     title: &str,
@@ -309,22 +321,39 @@ pub fn line_chart(
     grid_charts(path, &[chart], (900, 600))
 }
 
-/// Draws several charts side by side (one row) into one SVG file, each `size` pixels.
+/// Draws several charts side by side (one row) into one SVG file, the axes of each `size`
+/// pixels, widened by its legend and colour bar.
 pub fn grid_charts(path: &Path, charts: &[Chart], size: (u32, u32)) -> Result<(), PlotError> {
     check_svg(path)?;
-    let n = charts.len().max(1) as u32;
-    let root = SVGBackend::new(path, (size.0 * n, size.1)).into_drawing_area();
+    let sides: Vec<(u32, u32)> = charts.iter().map(|c| side_widths(c, size.0)).collect();
+    let total: u32 = sides.iter().map(|(l, b)| size.0 + l + b).sum();
+    let root = SVGBackend::new(path, (total.max(size.0), size.1)).into_drawing_area();
     let backend = |e: &dyn std::fmt::Display| PlotError::Backend {
         path: path.to_path_buf(),
         reason: e.to_string(),
     };
     root.fill(&WHITE).map_err(|e| backend(&e))?;
-    let areas = root.split_evenly((1, n as usize));
-    for (chart, area) in charts.iter().zip(areas.iter()) {
-        draw_one(path, chart, area)?;
+    let mut rest = root.clone();
+    for (chart, &(legend_w, bar_w)) in charts.iter().zip(&sides) {
+        let (area, right) = rest.split_horizontally(size.0 + legend_w + bar_w);
+        draw_one(path, chart, &area, (legend_w, bar_w))?;
+        rest = right;
     }
     root.present().map_err(|e| backend(&e))?;
     Ok(())
+}
+
+/// Widths of the legend and of the colour bar of `chart` beside axes `width` pixels wide.
+fn side_widths(chart: &Chart, width: u32) -> (u32, u32) {
+    let labels: Vec<&str> = chart
+        .series
+        .iter()
+        .map(|s| s.label.as_str())
+        .filter(|l| !l.is_empty())
+        .collect();
+    let legend_w = legend_width(&labels).min(width / 2);
+    let bar_w = if chart.colorbar.is_some() { 110 } else { 0 };
+    (legend_w, bar_w)
 }
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
@@ -345,7 +374,7 @@ fn legend_width(labels: &[&str]) -> u32 {
     if chars == 0 {
         0
     } else {
-        60 + (chars * LEGEND_FONT * 5).div_ceil(10)
+        60 + (chars * LEGEND_FONT * 45).div_ceil(100)
     }
 }
 
@@ -355,7 +384,7 @@ fn stroke(color: (u8, u8, u8), width: u32) -> ShapeStyle {
 
 /// One axis in plotting units (log10 of the data on a log axis) with its ticks (bold,
 /// labelled with the data values) and light grid lines.
-struct Axis {
+pub(crate) struct Axis {
     range: RangedCoordf64,
     log: bool,
     major: Vec<f64>,
@@ -363,7 +392,8 @@ struct Axis {
 }
 
 impl Axis {
-    fn new(log: bool, a: f64, b: f64) -> Axis {
+    /// The axis from `a` to `b` in plotting units.
+    pub(crate) fn new(log: bool, a: f64, b: f64) -> Axis {
         let (major, minor) = if log {
             let (lo, hi) = (10f64.powf(a), 10f64.powf(b));
             let to_log = |v: Vec<f64>| v.iter().map(|x| x.log10()).collect();
@@ -407,7 +437,12 @@ impl ValueFormatter<f64> for Axis {
     }
 }
 
-fn draw_one(path: &Path, chart: &Chart, area: &Area<'_>) -> Result<(), PlotError> {
+fn draw_one(
+    path: &Path,
+    chart: &Chart,
+    area: &Area<'_>,
+    (legend_w, bar_w): (u32, u32),
+) -> Result<(), PlotError> {
     let backend = |e: &dyn std::fmt::Display| PlotError::Backend {
         path: path.to_path_buf(),
         reason: e.to_string(),
@@ -472,15 +507,7 @@ fn draw_one(path: &Path, chart: &Chart, area: &Area<'_>) -> Result<(), PlotError
         })
         .collect();
     // the legend and the colour bar beside the axes, on the right
-    let labels: Vec<&str> = chart
-        .series
-        .iter()
-        .map(|s| s.label.as_str())
-        .filter(|l| !l.is_empty())
-        .collect();
     let (w, _) = area.dim_in_pixel();
-    let legend_w = legend_width(&labels).min(w / 3);
-    let bar_w = if chart.colorbar.is_some() { 110 } else { 0 };
     let (plot_area, side) = area.split_horizontally(w.saturating_sub(legend_w + bar_w));
     let mut ctx = ChartBuilder::on(&plot_area)
         .caption(&chart.title, ("sans-serif", CAPTION_PX))
@@ -510,6 +537,11 @@ fn draw_one(path: &Path, chart: &Chart, area: &Area<'_>) -> Result<(), PlotError
             ctx.draw_series(LineSeries::new(pts.iter().copied(), style))
                 .map_err(|e| backend(&e))?;
         }
+        if s.markers {
+            let dot = RGBColor(c.0, c.1, c.2).filled();
+            ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 4, dot)))
+                .map_err(|e| backend(&e))?;
+        }
     }
     let (legend, bar) = side.split_horizontally(legend_w);
     let mut y = TOP_PX + 8;
@@ -525,6 +557,12 @@ fn draw_one(path: &Path, chart: &Chart, area: &Area<'_>) -> Result<(), PlotError
             legend.draw(&PathElement::new(line, style))
         }
         .map_err(|e| backend(&e))?;
+        if s.markers {
+            let dot = RGBColor(c.0, c.1, c.2).filled();
+            legend
+                .draw(&Circle::new((23, y), 4, dot))
+                .map_err(|e| backend(&e))?;
+        }
         let font = TextStyle::from(("sans-serif", LEGEND_FONT).into_font())
             .pos(Pos::new(HPos::Left, VPos::Center));
         legend
@@ -588,8 +626,11 @@ mod tests {
             vec![0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5]
         );
         assert_eq!(log_ticks(1.2, 30.0), vec![2.0, 5.0, 10.0, 20.0]);
-        // a range that holds no two 1-2-5 values: the multiples 1..9
+        // a range that holds fewer than three 1-2-5 values: the multiples 1..9
         assert_eq!(log_ticks(2.5, 4.5), vec![3.0, 4.0]);
+        assert_eq!(log_ticks(1.4, 6.5), vec![2.0, 3.0, 4.0, 5.0, 6.0]);
+        // ... unless they are too many
+        assert_eq!(log_ticks(0.15, 9.0), vec![0.2, 0.5, 1.0, 2.0, 5.0]);
         // more than 12 1-2-5 values: the powers of ten
         assert_eq!(
             log_ticks(1e-6, 1e3),

@@ -161,6 +161,25 @@ pub fn si_axis(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The SI axis of the cloud map and the p_f bands (60 log-spaced values): from p_f = 0.001
+/// of the lowest fit to p_f = 0.999 of the highest, widened by 1.5 either way (0.005-2 m if
+/// nothing was fitted).
+pub fn si_grid(stats: &[FrequencyStats]) -> Vec<f64> {
+    let fits: Vec<_> = stats.iter().filter_map(|s| s.moments).collect();
+    let (lo, hi) = if fits.is_empty() {
+        (0.005, 2.0)
+    } else {
+        let lo = fits
+            .iter()
+            .map(|m| m.quantile(0.001))
+            .fold(f64::INFINITY, f64::min)
+            / 1.5;
+        let hi = fits.iter().map(|m| m.quantile(0.999)).fold(0.0, f64::max) * 1.5;
+        (lo, hi)
+    };
+    si_axis(lo, hi, 60)
+}
+
 /// The cloud map p_f(f, SI) as a CSV grid: one row per frequency, one column per SI value.
 pub fn cloud_csv(stats: &[FrequencyStats], si: &[f64]) -> String {
     let mut s = String::from("freq_hz\\si_m");

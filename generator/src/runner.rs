@@ -740,21 +740,7 @@ pub fn finish(
     write("cv.csv", report::cv_csv(&stats))?;
     write("cv_ranking.txt", report::cv_ranking_text(&stats))?;
     write("fragility.csv", report::fragility_csv(&stats))?;
-    // SI axis of the cloud map and the p_f bands: from p_f = 0.001 of the lowest fit to
-    // p_f = 0.999 of the highest, widened by 1.5 either way (0.005-2 m if nothing was fitted)
-    let fits: Vec<_> = stats.iter().filter_map(|s| s.moments).collect();
-    let (lo, hi) = if fits.is_empty() {
-        (0.005, 2.0)
-    } else {
-        let lo = fits
-            .iter()
-            .map(|m| m.quantile(0.001))
-            .fold(f64::INFINITY, f64::min)
-            / 1.5;
-        let hi = fits.iter().map(|m| m.quantile(0.999)).fold(0.0, f64::max) * 1.5;
-        (lo, hi)
-    };
-    let si_grid = report::si_axis(lo, hi, 60);
+    let si_grid = report::si_grid(&stats);
     write("cloud.csv", report::cloud_csv(&stats, &si_grid))?;
     let rule = report::mean_si_rule(&stats);
     let eq = rule
@@ -819,7 +805,15 @@ pub fn finish(
         )
         .map_err(io(&mp))?;
     }
-    crate::campaign_plots::all(out, file, results, &stats, &si_grid, rule.as_ref())?;
+    crate::campaign_plots::all(
+        out,
+        &stats,
+        &crate::campaign_plots::pair_points(results),
+        &crate::campaign_plots::ida_curves(results),
+        s.criterion,
+        &si_grid,
+        rule.as_ref(),
+    )?;
     let mut summary = summary_text(file, results, &stats, &eq);
     if !is_lift_only(&s.criteria) {
         summary.push_str(&criteria_outputs(file, results, &out.join("criteria"))?);
@@ -903,27 +897,17 @@ fn criteria_outputs(
     }
     let p = dir.join("comparison.csv");
     std::fs::write(&p, csv).map_err(io(&p))?;
-    let series: Vec<crate::plots::Series> = per
+    let alphas: Vec<crate::campaign_plots::CriterionAlphas> = per
         .iter()
         .map(|(c, st)| {
-            let (x, y): (Vec<f64>, Vec<f64>) = st
+            let pts = st
                 .iter()
                 .filter_map(|f| f.moments.map(|m| (f.freq_hz, m.alpha())))
-                .unzip();
-            crate::plots::Series::new(c.name(), &x, &y)
+                .collect();
+            (c.name().to_string(), pts)
         })
         .collect();
-    if series.iter().any(|s| !s.points.is_empty()) {
-        crate::plots::line_chart(
-            &dir.join("critical_si.svg"),
-            "Median critical deck SI by criterion",
-            "bridge frequency [Hz]",
-            "alpha: median critical SI_L [m]",
-            &series,
-            false,
-            true,
-        )?;
-    }
+    crate::campaign_plots::criteria_plot(&dir.join("critical_si.svg"), &alphas)?;
     Ok(text)
 }
 

@@ -406,13 +406,14 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
             .iter()
             .map(|r| r.beta.unwrap_or(f64::NAN))
             .collect();
+        // one legend, on the first panel: the colours are the same in all three
         si.push(Series::new(run.label.clone(), &f, &m).styled(color(k), 2));
-        beta.push(Series::new(run.label.clone(), &f, &b).styled(color(k), 2));
+        beta.push(Series::new("", &f, &b).styled(color(k), 2));
         let (rf, rv): (Vec<f64>, Vec<f64>) = alpha_ratios(reference, run)
             .into_iter()
             .map(|(f, r)| (f, 100.0 * (r - 1.0)))
             .unzip();
-        ratio_s.push(Series::new(run.label.clone(), &rf, &rv).styled(color(k), 2));
+        ratio_s.push(Series::new("", &rf, &rv).styled(color(k), 2));
     }
     let (bf, (lo, hi)): (Vec<f64>, (Vec<f64>, Vec<f64>)) = reference
         .rows
@@ -420,7 +421,7 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
         .filter_map(|r| r.alpha_band.map(|b| (r.freq_hz, b)))
         .unzip();
     if !bf.is_empty() {
-        let label = format!("{}: bootstrap band of alpha", reference.label);
+        let label = "bootstrap band of alpha, reference".to_string();
         si.push(Series::new(label, &bf, &lo).styled((150, 150, 150), 1));
         si.push(Series::new("", &bf, &hi).styled((150, 150, 150), 1));
     }
@@ -453,7 +454,7 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
             colorbar: None,
         },
     ];
-    grid_charts(path, &charts, (700, 520))?;
+    grid_charts(path, &charts, (760, 520))?;
     Ok(())
 }
 

@@ -168,11 +168,42 @@ fn reduced_campaign_is_deterministic_resumable_and_mergeable() {
         assert!((e.ln_alpha as f64 - b.ln_alpha).abs() < 1e-6 * b.ln_alpha.abs().max(1.0));
         assert!((e.beta as f64 - b.beta).abs() < 1e-6);
     }
-    for f in ["cv.svg", "ida.svg"] {
-        let svg = std::fs::read_to_string(one.join(f)).unwrap();
-        assert!(svg.starts_with("<svg"), "{f}");
+    // `generator replot` redraws every plot from the saved CSVs, byte for byte
+    let plots = [
+        "cv.svg",
+        "fragility.svg",
+        "cloud.svg",
+        "ida.svg",
+        "si_critical.svg",
+    ];
+    let replotted = dir("replotted");
+    std::fs::create_dir_all(&replotted).unwrap();
+    for f in [
+        "fragility.csv",
+        "cv.csv",
+        "pairs.csv",
+        "ida.csv",
+        "campaign.json",
+    ] {
+        std::fs::copy(one.join(f), replotted.join(f)).unwrap();
     }
-    for d in [one, two, s0, s1, merged, killed] {
+    let rp = Command::new(bin())
+        .arg("replot")
+        .arg(&replotted)
+        .output()
+        .unwrap();
+    assert!(
+        rp.status.success(),
+        "replot failed: {}",
+        String::from_utf8_lossy(&rp.stderr)
+    );
+    for f in plots {
+        let a = std::fs::read(one.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(a.starts_with(b"<svg"), "{f}");
+        let b = std::fs::read(replotted.join(f)).unwrap_or_else(|e| panic!("replot {f}: {e}"));
+        assert!(a == b, "{f}: the replot differs from the campaign's plot");
+    }
+    for d in [one, two, s0, s1, merged, killed, replotted] {
         let _ = std::fs::remove_dir_all(d);
     }
 }
