@@ -16,6 +16,17 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+/// Wheel `w` (wheelset `w / 2`, left for even `w`): one hue per wheelset, the right wheel
+/// dashed.
+fn wheel_style(w: usize, s: Series) -> Series {
+    let s = s.styled(crate::plots::PALETTE[(w / 2) % 8], 2);
+    if w % 2 == 1 {
+        s.dashed()
+    } else {
+        s
+    }
+}
+
 /// A chart of time histories (linear axes, time in seconds).
 fn time_chart(title: &str, y: &str, series: Vec<Series>) -> Chart {
     Chart {
@@ -138,14 +149,17 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
         let col = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..t.len()).map(f).collect() };
         let lift_series: Vec<Series> = (0..8)
             .map(|w| {
-                Series::new(
-                    format!(
-                        "wheelset {} {}",
-                        w / 2 + 1,
-                        if w % 2 == 0 { "L" } else { "R" }
+                wheel_style(
+                    w,
+                    Series::new(
+                        format!(
+                            "wheelset {} {}",
+                            w / 2 + 1,
+                            if w % 2 == 0 { "L" } else { "R" }
+                        ),
+                        t,
+                        &col(&|i| h.lift[i][w] * 1e3),
                     ),
-                    t,
-                    &col(&|i| h.lift[i][w] * 1e3),
                 )
             })
             .collect();
@@ -284,20 +298,31 @@ fn criteria_plot(
         t.first().copied().unwrap_or(0.0),
         t.last().copied().unwrap_or(0.0),
     );
-    let limit =
-        |v: f64| Series::new(format!("limit {v:.3}"), &[t0, t1], &[v, v]).styled((0, 0, 0), 1);
+    let limit = |v: f64| {
+        Series::new(format!("limit {v:.3}"), &[t0, t1], &[v, v])
+            .styled((0, 0, 0), 1)
+            .dashed()
+    };
     let wheel_name = |w: usize| crate::criteria::Location::Wheel(w).describe();
     let col = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { (0..t.len()).map(f).collect() };
     let mut yq: Vec<Series> = (0..8)
-        .map(|w| Series::new(wheel_name(w), t, &col(&|i| h.criteria_windowed[i].yq[w])))
+        .map(|w| {
+            wheel_style(
+                w,
+                Series::new(wheel_name(w), t, &col(&|i| h.criteria_windowed[i].yq[w])),
+            )
+        })
         .collect();
     yq.push(limit(YQ_LIMIT));
     let mut unl: Vec<Series> = (0..8)
         .map(|w| {
-            Series::new(
-                wheel_name(w),
-                t,
-                &col(&|i| h.criteria_windowed[i].unloading[w]),
+            wheel_style(
+                w,
+                Series::new(
+                    wheel_name(w),
+                    t,
+                    &col(&|i| h.criteria_windowed[i].unloading[w]),
+                ),
             )
         })
         .collect();
@@ -413,7 +438,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
         ("closed form, stoppers open (damped peak)", open_peak),
         ("closed form, stoppers closed (damped peak)", closed_peak),
     ] {
-        series.push(Series::new(label, &[f, f], &[0.0, top]));
+        series.push(Series::new(label, &[f, f], &[0.0, top]).dashed());
     }
     line_chart(
         &a.out.join("sweep.svg"),
