@@ -204,7 +204,7 @@ const MAX_TICKS: usize = 12;
 
 /// Ticks of a logarithmic axis from `lo` to `hi` (data units, both positive): the values 1, 2
 /// and 5 times a power of ten inside the range; when these are more than 12, the powers of ten
-/// alone (every second, third, ... if still more than 12); when fewer than three fall inside,
+/// alone (every second, third, ... if still more than 12); when fewer than four fall inside,
 /// the multiples 1..9 of the powers of ten (if at most 12 of them do), and failing that
 /// [`linear_ticks`]. Empty for a range that is not positive and increasing.
 pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
@@ -225,7 +225,7 @@ pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
         let every = decades.len().div_ceil(MAX_TICKS);
         return decades.into_iter().step_by(every).collect();
     }
-    if ticks.len() >= 3 {
+    if ticks.len() >= 4 {
         return ticks;
     }
     let finer = pick(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
@@ -626,11 +626,15 @@ mod tests {
             vec![0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5]
         );
         assert_eq!(log_ticks(1.2, 30.0), vec![2.0, 5.0, 10.0, 20.0]);
-        // a range that holds fewer than three 1-2-5 values: the multiples 1..9
+        // a range that holds fewer than four 1-2-5 values: the multiples 1..9
         assert_eq!(log_ticks(2.5, 4.5), vec![3.0, 4.0]);
         assert_eq!(log_ticks(1.4, 6.5), vec![2.0, 3.0, 4.0, 5.0, 6.0]);
+        assert_eq!(
+            log_ticks(2.1, 12.0),
+            vec![3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]
+        );
         // ... unless they are too many
-        assert_eq!(log_ticks(0.15, 9.0), vec![0.2, 0.5, 1.0, 2.0, 5.0]);
+        assert_eq!(log_ticks(0.55, 9.5), vec![1.0, 2.0, 5.0]);
         // more than 12 1-2-5 values: the powers of ten
         assert_eq!(
             log_ticks(1e-6, 1e3),
