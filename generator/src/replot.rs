@@ -647,4 +647,33 @@ mod tests {
         assert!(done.written[0].ends_with("critical_si.svg"));
         let _ = std::fs::remove_dir_all(&d);
     }
+
+    #[test]
+    fn verify_rows_are_checked_against_the_table() {
+        let t = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tables/derailment_fragility.json");
+        let table = crate::bake::read_table(&t).unwrap();
+        // at an entry's median alpha p_f is 0.5 whatever beta is
+        let e = &table.entries[1];
+        let alpha = e.ln_alpha.exp();
+        let head = "record,f_hz,pga_mps2,deck_si_m,p_f,max_lift_m,derailed,outcome\n";
+        let good = format!(
+            "{head}A,{},2,{alpha},0.5,0.03,true,\"Completed\"\nB,{},1,1,,0.001,false,\"Completed\"\n",
+            e.f_hz, e.f_hz
+        );
+        let d = folder("verify", &[("v.csv", &good)]);
+        let done = replot(&d, &[], Some(&t)).unwrap();
+        assert_eq!(done.written, [d.join("v.svg")]);
+        let pts = verify_points(&Csv::read(&d.join("v.csv")).unwrap(), &table).unwrap();
+        assert_eq!(pts[0].label, "D");
+        assert_eq!(pts[1].label, "");
+        // the same run with another p_f was verified against another table: refused
+        let bad = good.replace(",0.5,", ",0.9,");
+        std::fs::write(d.join("v.csv"), bad).unwrap();
+        let e = replot(&d, &[], Some(&t)).unwrap_err().to_string();
+        assert!(e.contains("v.csv:2") && e.contains("not the table"), "{e}");
+        // without a table the verify plot is skipped and said so
+        let done = replot(&d, &[], None).unwrap();
+        assert_eq!(done.skipped[0].0, PlotKind::Verify);
+        let _ = std::fs::remove_dir_all(&d);
+    }
 }
