@@ -5,5 +5,6 @@
 pub mod assess;
 pub mod decode;
 pub mod replay;
+pub mod replot;
 pub mod sensitivity;
 pub mod verify;
