@@ -13,7 +13,7 @@
 //!
 //! The table used here is built explicitly (flat α = 0.3 m, β = 0.4): invented values for
 //! measuring cost only.
-use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::alarm::Levels;
 use firmware_core::table::{Entry, Table};
 use firmware_core::{BridgeSpec, Config, Evaluator, Mode, DEFAULT_PERIODS};
 use std::hint::black_box;
@@ -35,30 +35,22 @@ fn table() -> Table {
     Table::invented(entries)
 }
 
+/// Levels no motion here reaches, an event that never ends and a wide offset limit: the cost
+/// of the evaluation itself, without alarms.
 fn config<const B: usize>(mode: Mode, trigger: f64) -> Config<B> {
-    Config {
-        rate_hz: 100.0,
-        lsb_mps2: 1e-3,
-        full_scale_counts: 20_000,
-        saturation_counts: 20_000,
-        mode,
-        bridges: [BridgeSpec {
-            freq_hz: 2.0,
-            damping: 0.05,
-        }; B],
-        levels: Levels {
-            caution_pf: 0.999_998,
-            stop_pf: 0.999_999,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: trigger,
-            quiet_s: 1.0e6,
-            stuck_s: 2.0,
-            offset_limit_mps2: 5.0,
-            offset_tau_s: 30.0,
-            fault_hold_s: 10.0,
-        },
-    }
+    let bridge = BridgeSpec {
+        freq_hz: 2.0,
+        damping: 0.05,
+    };
+    let mut c = Config::new(mode, 100.0, 1e-3, 20_000, [bridge; B]);
+    c.levels = Levels {
+        caution_pf: 0.999_998,
+        stop_pf: 0.999_999,
+    };
+    c.detector.trigger_mps2 = trigger;
+    c.detector.quiet_s = 1.0e6;
+    c.detector.offset_limit_mps2 = 5.0;
+    c
 }
 
 #[inline(never)]

@@ -145,10 +145,20 @@ pub struct Crossing {
 /// Alarm probability levels: `0 < caution <= stop < 1`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Levels {
-    /// Caution level on p_f (e.g. 0.1).
+    /// Caution level on p_f (default 0.1).
     pub caution_pf: f64,
-    /// Stop level on p_f (e.g. 0.5).
+    /// Stop level on p_f (default 0.5).
     pub stop_pf: f64,
+}
+
+impl Default for Levels {
+    /// Caution at p_f = 0.1, stop at 0.5.
+    fn default() -> Self {
+        Levels {
+            caution_pf: 0.1,
+            stop_pf: 0.5,
+        }
+    }
 }
 
 impl Levels {
@@ -166,20 +176,36 @@ impl Levels {
 /// Event and fault detector settings in physical units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DetectorConfig {
-    /// Event trigger on |acceleration - offset|, m/s² (e.g. 0.1).
+    /// Event trigger on |acceleration - offset|, m/s² (default 0.05).
     pub trigger_mps2: f64,
-    /// Quiet time that ends an event, s (e.g. 10).
+    /// Quiet time that ends an event, s (default 10).
     pub quiet_s: f64,
     /// Unchanged-value (and exact-repetition) time that flags a stuck or frozen sensor, s
-    /// (> 0, at least 16 samples; e.g. 2).
+    /// (> 0, at least 16 samples; default 2).
     pub stuck_s: f64,
-    /// Largest tolerated running-mean offset, m/s² (e.g. 0.2).
+    /// Largest tolerated running-mean offset, m/s² (default 0.2).
     pub offset_limit_mps2: f64,
-    /// Time constant of the running mean, s (e.g. 30; rounded to a power of two of samples).
+    /// Time constant of the running mean, s (default 30; rounded to a power of two of
+    /// samples).
     pub offset_tau_s: f64,
     /// Time without any fault condition (and after the end of a faulted event) before latched
-    /// faults are released, s (> 0; e.g. 10).
+    /// faults are released, s (> 0; default 10, the quiet time).
     pub fault_hold_s: f64,
+}
+
+impl Default for DetectorConfig {
+    /// Trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset limit 0.2 m/s² over a 30 s running
+    /// mean, fault hold 10 s.
+    fn default() -> Self {
+        DetectorConfig {
+            trigger_mps2: 0.05,
+            quiet_s: 10.0,
+            stuck_s: 2.0,
+            offset_limit_mps2: 0.2,
+            offset_tau_s: 30.0,
+            fault_hold_s: 10.0,
+        }
+    }
 }
 
 /// What one sample did to the event state.

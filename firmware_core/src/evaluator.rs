@@ -146,6 +146,56 @@ pub struct Config<const B: usize> {
     pub detector: DetectorConfig,
 }
 
+/// Default sample rate, Hz: a strong-motion accelerometer's 100 Hz.
+pub const DEFAULT_RATE_HZ: f64 = 100.0;
+/// Default sensor resolution, m/s² per count.
+pub const DEFAULT_LSB_MPS2: f64 = 1e-4;
+/// Default full scale, counts: 4 g (39.2266 m/s²) at [`DEFAULT_LSB_MPS2`].
+pub const DEFAULT_FULL_SCALE_COUNTS: i32 = 392_266;
+/// Default bridge damping ratio.
+pub const DEFAULT_BRIDGE_DAMPING: f64 = 0.05;
+
+impl<const B: usize> Config<B> {
+    /// The sensor and bridges given, the rest defaults: saturation at the full scale,
+    /// [`Levels::default`] and [`DetectorConfig::default`].
+    pub fn new(
+        mode: Mode,
+        rate_hz: f64,
+        lsb_mps2: f64,
+        full_scale_counts: i32,
+        bridges: [BridgeSpec; B],
+    ) -> Self {
+        Config {
+            rate_hz,
+            lsb_mps2,
+            full_scale_counts,
+            saturation_counts: full_scale_counts,
+            mode,
+            bridges,
+            levels: Levels::default(),
+            detector: DetectorConfig::default(),
+        }
+    }
+
+    /// Ground mode (each channel filters the ground motion through its bridge), defaults as
+    /// [`Config::new`].
+    pub fn ground(
+        rate_hz: f64,
+        lsb_mps2: f64,
+        full_scale_counts: i32,
+        bridges: [BridgeSpec; B],
+    ) -> Self {
+        Self::new(Mode::Ground, rate_hz, lsb_mps2, full_scale_counts, bridges)
+    }
+}
+
+impl Config<1> {
+    /// Deck mode (the sensor on the deck of `bridge`), defaults as [`Config::new`].
+    pub fn deck(rate_hz: f64, lsb_mps2: f64, full_scale_counts: i32, bridge: BridgeSpec) -> Self {
+        Self::new(Mode::Deck, rate_hz, lsb_mps2, full_scale_counts, [bridge])
+    }
+}
+
 /// What [`Evaluator::push`] returns: small and `Copy`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Output {
@@ -920,26 +970,10 @@ mod tests {
     }
 
     fn config_at<const B: usize>(rate: f64, mode: Mode, bridges: [BridgeSpec; B]) -> Config<B> {
-        Config {
-            rate_hz: rate,
-            lsb_mps2: LSB,
-            full_scale_counts: FS,
-            saturation_counts: FS,
-            mode,
-            bridges,
-            levels: Levels {
-                caution_pf: 0.1,
-                stop_pf: 0.5,
-            },
-            detector: DetectorConfig {
-                trigger_mps2: 0.05,
-                quiet_s: 5.0,
-                stuck_s: 2.0,
-                offset_limit_mps2: 0.5,
-                offset_tau_s: 30.0,
-                fault_hold_s: 10.0,
-            },
-        }
+        let mut c = Config::new(mode, rate, LSB, FS, bridges);
+        c.detector.quiet_s = 5.0;
+        c.detector.offset_limit_mps2 = 0.5;
+        c
     }
 
     /// Deterministic sensor noise of -1, 0, +1 counts (xorshift32): a live quiet sensor,
@@ -1305,6 +1339,40 @@ mod tests {
     #[test]
     fn the_largest_bridge_count_loses_no_message() {
         all_alarms_arrive::<MAX_BRIDGES>();
+    }
+
+    /// The constructors: the mode of their name, saturation at the full scale, and the
+    /// documented defaults (caution 0.1, stop 0.5; trigger 0.05 m/s², quiet 10 s, stuck 2 s,
+    /// offset 0.2 m/s² over 30 s, hold 10 s), which the default evaluator accepts.
+    #[test]
+    fn constructors_fill_the_documented_defaults() {
+        let d = Config::deck(100.0, 1e-4, 392_266, bridge(2.0));
+        let g = Config::ground(100.0, 1e-4, 392_266, [bridge(1.0), bridge(3.0)]);
+        assert_eq!(d.mode, Mode::Deck);
+        assert_eq!(g.mode, Mode::Ground);
+        for (c, sat) in [
+            (d.levels, d.saturation_counts),
+            (g.levels, g.saturation_counts),
+        ] {
+            assert_eq!(sat, 392_266);
+            assert_eq!((c.caution_pf, c.stop_pf), (0.1, 0.5));
+        }
+        assert_eq!(d.detector, g.detector);
+        let t = d.detector;
+        assert_eq!(
+            [
+                t.trigger_mps2,
+                t.quiet_s,
+                t.stuck_s,
+                t.offset_limit_mps2,
+                t.offset_tau_s,
+                t.fault_hold_s
+            ],
+            [0.05, 10.0, 2.0, 0.2, 30.0, 10.0]
+        );
+        assert_eq!(g.bridges, [bridge(1.0), bridge(3.0)]);
+        assert!(DeckEvaluator::new(&d, &flat_table()).is_ok());
+        assert!(Evaluator::<N, 2>::new(&g, &flat_table()).is_ok());
     }
 
     #[test]

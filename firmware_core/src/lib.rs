@@ -26,7 +26,7 @@
 //! | executed instructions/sample, Cortex-M4F under QEMU `-icount` (not cycles) | 1 523 (1 260 outside events; ramp worst case 2 378); before the two-component path existed, same toolchain: 1 547, 1 278, 2 404 | `cd firmware_core/m4-count && cargo run --release` |
 //! | the same, other paths | one component with a heartbeat round every second 1 650; two components, azimuth 30°: 1 816 (1 538 outside events); azimuth unknown (two banks, peak vector): 4 005 | same command |
 //! | `size_of::<Evaluator<33, 1>>()` | 4 400 B on thumbv7em (3 432 B before the second component and the heartbeats: the 53-message queue, 17 × 32 B more; per channel the second-axis oscillators and bridge state, 284 B; the detector's second component) | printed by the m4-count command |
-//! | flash of a minimal Cortex-M4F image linking decode + evaluator (one and two components) + heartbeats + time base + messages + gap/clock reports | 44 936 B text, 0 data, 0 bss (opt-level "s", LTO; 30 876 B for the one-component image before), no panic path (the release build does not link if one is left) | `cd firmware_core/size-check && cargo build --release && arm-none-eabi-size target/thumbv7em-none-eabihf/release/size-check` |
+//! | flash of a minimal Cortex-M4F image linking decode + evaluator (one and two components) + heartbeats + time base + messages + gap/clock reports | 44 952 B text, 0 data, 0 bss (opt-level "s", LTO; 30 876 B for the one-component image before), no panic path (the release build does not link if one is left) | `cd firmware_core/size-check && cargo build --release && arm-none-eabi-size target/thumbv7em-none-eabihf/release/size-check` |
 //!
 //! # Fail-safe semantics
 //!
@@ -130,6 +130,10 @@ pub use error::{Error, TableField};
 pub use evaluator::{BridgeSpec, Config, DeckEvaluator, Evaluator, Mode, Output};
 pub use fragility::{normal_cdf, normal_quantile, Fragility};
 pub use message::{Message, Status};
-pub use oscillator::{Coefficients, ExactCoefficients, OscillatorState, ReferenceSdof};
-pub use spectrum::{reference_si, SpectrumDesign, SpectrumState, DEFAULT_PERIODS};
+#[cfg(any(test, feature = "testing"))]
+pub use oscillator::ReferenceSdof;
+pub use oscillator::{Coefficients, ExactCoefficients, OscillatorState};
+#[cfg(any(test, feature = "testing"))]
+pub use spectrum::reference_si;
+pub use spectrum::{SpectrumDesign, SpectrumState, DEFAULT_PERIODS};
 pub use table::{Entry, SiDefinition, Table};

@@ -312,7 +312,9 @@ impl OscillatorState {
 
 /// The f64 reference of the same exact recursion, in physical units (m, m/s, m/s²).
 ///
-/// Used by tests and by the host to check the fixed-point bank; not used on the device path.
+/// Used by tests and by the host to check the fixed-point bank; not used on the device path
+/// (feature `testing`).
+#[cfg(any(test, feature = "testing"))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceSdof {
     /// The f64 coefficients.
@@ -325,6 +327,7 @@ pub struct ReferenceSdof {
     pub a_prev: f64,
 }
 
+#[cfg(any(test, feature = "testing"))]
 impl ReferenceSdof {
     /// At rest, previous input zero (the record starts from rest).
     pub fn new(coefficients: ExactCoefficients) -> Self {

@@ -430,7 +430,8 @@ impl<const N: usize> SpectrumState<N> {
 /// grid `periods` (s, increasing), trapezoid rule, 5 % damping, exact recursion from rest.
 ///
 /// The reference against which the fixed-point bank is tested; with the 241 periods
-/// 0.10..2.50 s step 0.01 s it is the SI of docs/METHOD.md section 10.2.
+/// 0.10..2.50 s step 0.01 s it is the SI of docs/METHOD.md section 10.2 (feature `testing`).
+#[cfg(any(test, feature = "testing"))]
 pub fn reference_si(periods: &[f64], rate_hz: f64, acc: &[f64]) -> Result<f64, Error> {
     let mut si = 0.0;
     for (i, &t) in periods.iter().enumerate() {

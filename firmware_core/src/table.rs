@@ -176,7 +176,8 @@ pub struct Table {
     pub entries: Vec<Entry, MAX_ENTRIES>,
 }
 
-/// Name of the vehicle, track and ground set of [`Table::invented`].
+/// Name of the vehicle, track and ground set of [`Table::invented`] (feature `testing`).
+#[cfg(any(test, feature = "testing"))]
 pub const INVENTED_NAME: &str = "TEST-invented";
 
 impl Table {
@@ -184,7 +185,8 @@ impl Table {
     /// devices: vehicle, track and ground set [`INVENTED_NAME`], 300 km/h, 28 mm wheel lift,
     /// one component, 5 % bridge damping, IDA 1.0 + 0.1 m/s² steps capped at 20 m/s², no
     /// bisection, dt 1e-4 s, moment fit, record hash all zero. The entries are the caller's
-    /// (invented) values, never results.
+    /// (invented) values, never results. A fixture: only with the feature `testing`.
+    #[cfg(any(test, feature = "testing"))]
     pub fn invented(entries: Vec<Entry, MAX_ENTRIES>) -> Table {
         let name = || String::try_from(INVENTED_NAME).unwrap_or_default();
         Table {

@@ -225,16 +225,9 @@ proptest! {
                 entries,
             }
         };
-        let cfg = Config {
-            rate_hz: 100.0,
-            lsb_mps2: 1e-3,
-            full_scale_counts: 1 << 19,
-            saturation_counts: 1 << 19,
-            mode: if ground { Mode::Ground } else { Mode::Deck },
-            bridges: [BridgeSpec { freq_hz: 1.7, damping: 0.05 }],
-            levels: Levels { caution_pf: 0.1, stop_pf: 0.5 },
-            detector: DetectorConfig { trigger_mps2: 0.05, quiet_s: 0.5, stuck_s: 0.2, offset_limit_mps2: 1.0, offset_tau_s: 5.0, fault_hold_s: 0.5 },
-        };
+        let mode = if ground { Mode::Ground } else { Mode::Deck };
+        let mut cfg = Config::new(mode, 100.0, 1e-3, 1 << 19, [BridgeSpec { freq_hz: 1.7, damping: 0.05 }]);
+        cfg.detector = DetectorConfig { quiet_s: 0.5, stuck_s: 0.2, offset_limit_mps2: 1.0, offset_tau_s: 5.0, fault_hold_s: 0.5, ..DetectorConfig::default() };
         let mut ev = Evaluator::<N, 1>::new(&cfg, &table).unwrap();
         let mut last = 0.0f64;
         let mut was_in = false;
@@ -336,16 +329,11 @@ proptest! {
             records_sha256: [0; 32],
             entries,
         };
-        let cfg = Config {
-            rate_hz: rate,
-            lsb_mps2: lsb,
-            full_scale_counts: fs,
-            saturation_counts: sat,
-            mode: if ground { Mode::Ground } else { Mode::Deck },
-            bridges: [BridgeSpec { freq_hz: f, damping: xi }],
-            levels: Levels { caution_pf: c, stop_pf: s },
-            detector: DetectorConfig { trigger_mps2: trig, quiet_s: quiet, stuck_s: quiet, offset_limit_mps2: trig, offset_tau_s: quiet, fault_hold_s: quiet },
-        };
+        let mode = if ground { Mode::Ground } else { Mode::Deck };
+        let mut cfg = Config::new(mode, rate, lsb, fs, [BridgeSpec { freq_hz: f, damping: xi }]);
+        cfg.saturation_counts = sat;
+        cfg.levels = Levels { caution_pf: c, stop_pf: s };
+        cfg.detector = DetectorConfig { trigger_mps2: trig, quiet_s: quiet, stuck_s: quiet, offset_limit_mps2: trig, offset_tau_s: quiet, fault_hold_s: quiet };
         if let Ok(mut ev) = Evaluator::<N, 1>::new(&cfg, &table) {
             for x in [i32::MIN, -1, 0, 1, i32::MAX, 7, 7, 7] {
                 ev.push(x);
@@ -422,16 +410,8 @@ proptest! {
             return Ok(());
         }
         let f = lo + u * (hi - lo);
-        let cfg = Config {
-            rate_hz: 100.0,
-            lsb_mps2: 1e-3,
-            full_scale_counts: 20_000,
-            saturation_counts: 20_000,
-            mode: Mode::Deck,
-            bridges: [BridgeSpec { freq_hz: f, damping: 0.05 }],
-            levels: Levels { caution_pf: c, stop_pf: s },
-            detector: DetectorConfig { trigger_mps2: 0.05, quiet_s: 10.0, stuck_s: 2.0, offset_limit_mps2: 0.2, offset_tau_s: 30.0, fault_hold_s: 10.0 },
-        };
+        let mut cfg = Config::deck(100.0, 1e-3, 20_000, BridgeSpec { freq_hz: f, damping: 0.05 });
+        cfg.levels = Levels { caution_pf: c, stop_pf: s };
         match Evaluator::<N, 1>::new(&cfg, &t) {
             Ok(ev) => {
                 let [tc, ts] = ev.thresholds_m(0).unwrap();

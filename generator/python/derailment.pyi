@@ -116,21 +116,22 @@ class Config:
         self,
         bridge_freq: float,
         mode: str = "deck",
-        bridge_damping: float = 0.05,
-        rate_hz: float = 100.0,
-        lsb_mps2: float = 1e-4,
-        full_scale_counts: int = 392266,
+        bridge_damping: float = ...,
+        rate_hz: float = ...,
+        lsb_mps2: float = ...,
+        full_scale_counts: int = ...,
         saturation_counts: Optional[int] = None,
-        caution_pf: float = 0.1,
-        stop_pf: float = 0.5,
-        trigger_mps2: float = 0.05,
-        quiet_s: float = 10.0,
-        stuck_s: float = 2.0,
-        offset_limit_mps2: float = 0.2,
-        offset_tau_s: float = 30.0,
+        caution_pf: float = ...,
+        stop_pf: float = ...,
+        trigger_mps2: float = ...,
+        quiet_s: float = ...,
+        stuck_s: float = ...,
+        offset_limit_mps2: float = ...,
+        offset_tau_s: float = ...,
         fault_hold_s: Optional[float] = None,
     ) -> None:
-        """saturation_counts defaults to full_scale_counts, fault_hold_s to quiet_s."""
+        """Defaults: those of `generator replay` (firmware_core's; `generator replay --help`
+        lists them); saturation_counts defaults to full_scale_counts, fault_hold_s to quiet_s."""
 
 class Evaluator:
     """firmware_core's streaming evaluator (fixed point, 33 oscillators, one bridge)."""

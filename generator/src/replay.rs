@@ -56,6 +56,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::evaluator::{DEFAULT_FULL_SCALE_COUNTS, DEFAULT_LSB_MPS2, DEFAULT_RATE_HZ};
 use firmware_core::message::{self, MAX_FRAME};
 use firmware_core::{
     AlarmLevel, Azimuth, BridgeSpec, Config, Evaluator, Faults, Fragility, Message, Mode, Table,
@@ -244,32 +245,35 @@ pub struct ReplayConfig {
     pub heartbeat_samples: u32,
 }
 
+/// Default clip level of the sensor, m/s²: 4 g, firmware_core's default full scale
+/// ([`DEFAULT_FULL_SCALE_COUNTS`]) at its default LSB.
+pub const DEFAULT_CLIP_MPS2: f64 = 39.2266;
+
+/// The quiet tail after the record, s, for a quiet time `quiet_s`: one second longer, so that
+/// the event ends inside the replay.
+pub fn default_tail_s(quiet_s: f64) -> f64 {
+    quiet_s + 1.0
+}
+
 impl ReplayConfig {
-    /// Defaults of `generator replay`: 100 Hz, LSB 1e-4 m/s², clip 39.2266 m/s² (4 g),
-    /// caution 0.1, stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset limit 0.2 m/s²
-    /// with a 30 s running mean, tail 11 s.
+    /// Defaults of `generator replay`, firmware_core's ([`DEFAULT_RATE_HZ`],
+    /// [`DEFAULT_LSB_MPS2`], [`DEFAULT_FULL_SCALE_COUNTS`], [`Levels::default`],
+    /// [`DetectorConfig::default`]): 100 Hz, LSB 1e-4 m/s², 392 266 counts (4 g), caution 0.1,
+    /// stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset limit 0.2 m/s² with a 30 s
+    /// running mean; tail 11 s.
     pub fn defaults(mode: Mode, freq_hz: f64, damping: f64) -> ReplayConfig {
+        let detector = DetectorConfig::default();
         ReplayConfig {
-            rate_hz: 100.0,
+            rate_hz: DEFAULT_RATE_HZ,
             mode,
             bridge: BridgeSpec { freq_hz, damping },
             sensor: Sensor {
-                lsb_mps2: 1e-4,
-                full_scale_counts: 392_266,
+                lsb_mps2: DEFAULT_LSB_MPS2,
+                full_scale_counts: DEFAULT_FULL_SCALE_COUNTS,
             },
-            levels: Levels {
-                caution_pf: 0.1,
-                stop_pf: 0.5,
-            },
-            detector: DetectorConfig {
-                trigger_mps2: 0.05,
-                quiet_s: 10.0,
-                stuck_s: 2.0,
-                offset_limit_mps2: 0.2,
-                offset_tau_s: 30.0,
-                fault_hold_s: 10.0,
-            },
-            tail_s: 11.0,
+            levels: Levels::default(),
+            detector,
+            tail_s: default_tail_s(detector.quiet_s),
             start_utc_us: None,
             heartbeat_samples: 0,
         }
@@ -277,16 +281,17 @@ impl ReplayConfig {
 
     /// The evaluator configuration.
     pub fn evaluator_config(&self) -> Config<1> {
-        Config {
-            rate_hz: self.rate_hz,
-            lsb_mps2: self.sensor.lsb_mps2,
-            full_scale_counts: self.sensor.full_scale_counts,
-            saturation_counts: self.sensor.full_scale_counts,
-            mode: self.mode,
-            bridges: [self.bridge],
-            levels: self.levels,
-            detector: self.detector,
-        }
+        let s = self.sensor;
+        let mut c = Config::new(
+            self.mode,
+            self.rate_hz,
+            s.lsb_mps2,
+            s.full_scale_counts,
+            [self.bridge],
+        );
+        c.levels = self.levels;
+        c.detector = self.detector;
+        c
     }
 }
 
@@ -985,6 +990,16 @@ mod tests {
         assert!(Sensor::new(0.0, 1.0).is_err());
         assert!(Sensor::new(1e-9, 1.0).is_err(), "1e9 counts > 2^26");
         assert!(Sensor::new(1.0, 0.5).is_err(), "full scale 0");
+    }
+
+    /// `--clip` and `--counts-scale` at their defaults give firmware_core's default full
+    /// scale: 4 g = 4 × 9.80665 m/s² over 1e-4 m/s² per count, 392 266 counts.
+    #[test]
+    fn default_clip_is_four_g_and_the_default_full_scale() {
+        assert_eq!(DEFAULT_CLIP_MPS2, 4.0 * 9.80665);
+        let s = Sensor::new(DEFAULT_LSB_MPS2, DEFAULT_CLIP_MPS2).unwrap();
+        assert_eq!(s.full_scale_counts, DEFAULT_FULL_SCALE_COUNTS);
+        assert_eq!(s.full_scale_counts, 392_266);
     }
 
     /// A test table built here with invented values (α = 0.05 m, β = 0.4 at every

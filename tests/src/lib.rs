@@ -1,7 +1,6 @@
 //! Helpers shared by the workspace tests: locating `../shared` and skipping politely without it.
 use std::path::PathBuf;
 
-use firmware_core::alarm::{DetectorConfig, Levels};
 use firmware_core::{BridgeSpec, Config, Mode};
 
 /// The `shared/` folder beside the checkout, if present.
@@ -57,27 +56,14 @@ pub fn replay_config<const B: usize>(
     full_scale_counts: i32,
     offset_limit_mps2: f64,
 ) -> Config<B> {
-    Config {
-        rate_hz,
-        lsb_mps2,
-        full_scale_counts,
-        saturation_counts: full_scale_counts,
-        mode,
-        bridges: freqs.map(|f| BridgeSpec {
-            freq_hz: f,
-            damping: 0.05,
-        }),
-        levels: Levels {
-            caution_pf: 0.1,
-            stop_pf: 0.5,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: lsb_mps2,
-            quiet_s: 1e5,
-            stuck_s: 1e5,
-            offset_limit_mps2,
-            offset_tau_s: 30.0,
-            fault_hold_s: 10.0,
-        },
-    }
+    let bridges = freqs.map(|f| BridgeSpec {
+        freq_hz: f,
+        damping: 0.05,
+    });
+    let mut c = Config::new(mode, rate_hz, lsb_mps2, full_scale_counts, bridges);
+    c.detector.trigger_mps2 = lsb_mps2;
+    c.detector.quiet_s = 1e5;
+    c.detector.stuck_s = 1e5;
+    c.detector.offset_limit_mps2 = offset_limit_mps2;
+    c
 }

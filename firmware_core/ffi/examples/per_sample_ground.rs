@@ -10,8 +10,10 @@
 //! callgrind collects); the script subtracts the totals of two sample counts.
 use std::hint::black_box;
 
-use firmware_core::alarm::{DetectorConfig, Levels};
-use firmware_core::{BridgeSpec, Config, Evaluator, Mode, Table, DEFAULT_PERIODS};
+use firmware_core::evaluator::{
+    DEFAULT_BRIDGE_DAMPING, DEFAULT_FULL_SCALE_COUNTS, DEFAULT_LSB_MPS2, DEFAULT_RATE_HZ,
+};
+use firmware_core::{BridgeSpec, Config, Evaluator, Table, DEFAULT_PERIODS};
 
 const N: usize = DEFAULT_PERIODS;
 
@@ -25,29 +27,18 @@ fn config<const B: usize>(table: &Table) -> Config<B> {
             *f = lo + (hi - lo) * i as f64 / (B - 1) as f64;
         }
     }
-    Config {
-        rate_hz: 100.0,
-        lsb_mps2: 1e-4,
-        full_scale_counts: 392_266,
-        saturation_counts: 392_266,
-        mode: Mode::Ground,
-        bridges: freqs.map(|f| BridgeSpec {
-            freq_hz: f,
-            damping: 0.05,
-        }),
-        levels: Levels {
-            caution_pf: 0.1,
-            stop_pf: 0.5,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: 1e-3,
-            quiet_s: 10.0,
-            stuck_s: 2.0,
-            offset_limit_mps2: 0.2,
-            offset_tau_s: 30.0,
-            fault_hold_s: 10.0,
-        },
-    }
+    let bridges = freqs.map(|f| BridgeSpec {
+        freq_hz: f,
+        damping: DEFAULT_BRIDGE_DAMPING,
+    });
+    let mut c = Config::ground(
+        DEFAULT_RATE_HZ,
+        DEFAULT_LSB_MPS2,
+        DEFAULT_FULL_SCALE_COUNTS,
+        bridges,
+    );
+    c.detector.trigger_mps2 = 1e-3;
+    c
 }
 
 #[inline(never)]

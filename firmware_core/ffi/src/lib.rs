@@ -58,6 +58,9 @@ use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 
 use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::evaluator::{
+    DEFAULT_BRIDGE_DAMPING, DEFAULT_FULL_SCALE_COUNTS, DEFAULT_LSB_MPS2, DEFAULT_RATE_HZ,
+};
 use firmware_core::message::{self, MAX_FRAME};
 use firmware_core::{
     Azimuth, BridgeSpec, Config, Error, Evaluator, Mode, Output, Status, Table, TableField,
@@ -245,26 +248,21 @@ fn config<const B: usize>(c: &DrftConfig, mode: Mode) -> Config<B> {
             };
         }
     }
-    Config {
-        rate_hz: c.rate_hz,
-        lsb_mps2: c.lsb_mps2,
-        full_scale_counts: c.full_scale_counts,
-        saturation_counts: c.saturation_counts,
-        mode,
-        bridges,
-        levels: Levels {
-            caution_pf: c.caution_pf,
-            stop_pf: c.stop_pf,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: c.trigger_mps2,
-            quiet_s: c.quiet_s,
-            stuck_s: c.stuck_s,
-            offset_limit_mps2: c.offset_limit_mps2,
-            offset_tau_s: c.offset_tau_s,
-            fault_hold_s: c.fault_hold_s,
-        },
-    }
+    let mut cfg = Config::new(mode, c.rate_hz, c.lsb_mps2, c.full_scale_counts, bridges);
+    cfg.saturation_counts = c.saturation_counts;
+    cfg.levels = Levels {
+        caution_pf: c.caution_pf,
+        stop_pf: c.stop_pf,
+    };
+    cfg.detector = DetectorConfig {
+        trigger_mps2: c.trigger_mps2,
+        quiet_s: c.quiet_s,
+        stuck_s: c.stuck_s,
+        offset_limit_mps2: c.offset_limit_mps2,
+        offset_tau_s: c.offset_tau_s,
+        fault_hold_s: c.fault_hold_s,
+    };
+    cfg
 }
 
 /// Azimuths of the first `B` entries (NaN: unknown; missing entries: unknown).
@@ -436,23 +434,33 @@ impl DrftEvaluator {
 #[no_mangle]
 #[allow(unsafe_code)]
 pub extern "C" fn drft_default_config() -> DrftConfig {
+    let bridge = BridgeSpec {
+        freq_hz: 2.0,
+        damping: DEFAULT_BRIDGE_DAMPING,
+    };
+    let c = Config::deck(
+        DEFAULT_RATE_HZ,
+        DEFAULT_LSB_MPS2,
+        DEFAULT_FULL_SCALE_COUNTS,
+        bridge,
+    );
     DrftConfig {
-        rate_hz: 100.0,
-        lsb_mps2: 1e-4,
-        full_scale_counts: 392_266,
-        saturation_counts: 392_266,
+        rate_hz: c.rate_hz,
+        lsb_mps2: c.lsb_mps2,
+        full_scale_counts: c.full_scale_counts,
+        saturation_counts: c.saturation_counts,
         mode: DRFT_MODE_DECK,
         n_bridges: 1,
-        bridge_freq_hz: [2.0; DRFT_MAX_BRIDGES],
-        bridge_damping: [0.05; DRFT_MAX_BRIDGES],
-        caution_pf: 0.1,
-        stop_pf: 0.5,
-        trigger_mps2: 0.05,
-        quiet_s: 10.0,
-        stuck_s: 2.0,
-        offset_limit_mps2: 0.2,
-        offset_tau_s: 30.0,
-        fault_hold_s: 10.0,
+        bridge_freq_hz: [bridge.freq_hz; DRFT_MAX_BRIDGES],
+        bridge_damping: [bridge.damping; DRFT_MAX_BRIDGES],
+        caution_pf: c.levels.caution_pf,
+        stop_pf: c.levels.stop_pf,
+        trigger_mps2: c.detector.trigger_mps2,
+        quiet_s: c.detector.quiet_s,
+        stuck_s: c.detector.stuck_s,
+        offset_limit_mps2: c.detector.offset_limit_mps2,
+        offset_tau_s: c.detector.offset_tau_s,
+        fault_hold_s: c.detector.fault_hold_s,
     }
 }
 

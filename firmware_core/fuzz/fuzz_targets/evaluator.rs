@@ -35,53 +35,56 @@ fuzz_target!(|data: &[u8]| {
         Mode::Ground
     };
     let cfg = if c[0] & 2 == 0 {
-        Config {
-            rate_hz: ranged(c, 2, 50.0, 1000.0),
-            lsb_mps2: 10f64.powf(ranged(c, 4, -6.0, -1.0)),
-            full_scale_counts: 1 + (u32::from_le_bytes([c[6], c[7], c[8], 0]) % (1 << 23)) as i32,
-            saturation_counts: 1 + (u32::from_le_bytes([c[28], c[29], c[30], 0]) % (1 << 23)) as i32,
+        let bridge = BridgeSpec {
+            freq_hz: ranged(c, 10, 0.5, 5.0),
+            damping: ranged(c, 12, 0.0, 0.2),
+        };
+        let mut cfg = Config::new(
             mode,
-            bridges: [BridgeSpec {
-                freq_hz: ranged(c, 10, 0.5, 5.0),
-                damping: ranged(c, 12, 0.0, 0.2),
-            }],
-            levels: Levels {
-                caution_pf: ranged(c, 14, 0.01, 0.5),
-                stop_pf: ranged(c, 16, 0.5, 0.99),
-            },
-            detector: DetectorConfig {
-                trigger_mps2: ranged(c, 18, 0.001, 1.0),
-                quiet_s: ranged(c, 20, 0.1, 30.0),
-                stuck_s: ranged(c, 22, 0.0, 10.0),
-                offset_limit_mps2: ranged(c, 24, 0.01, 1.0),
-                offset_tau_s: ranged(c, 26, 1.0, 60.0),
-                fault_hold_s: ranged(c, 32, 0.0, 30.0),
-            },
-        }
+            ranged(c, 2, 50.0, 1000.0),
+            10f64.powf(ranged(c, 4, -6.0, -1.0)),
+            1 + (u32::from_le_bytes([c[6], c[7], c[8], 0]) % (1 << 23)) as i32,
+            [bridge],
+        );
+        cfg.saturation_counts =
+            1 + (u32::from_le_bytes([c[28], c[29], c[30], 0]) % (1 << 23)) as i32;
+        cfg.levels = Levels {
+            caution_pf: ranged(c, 14, 0.01, 0.5),
+            stop_pf: ranged(c, 16, 0.5, 0.99),
+        };
+        cfg.detector = DetectorConfig {
+            trigger_mps2: ranged(c, 18, 0.001, 1.0),
+            quiet_s: ranged(c, 20, 0.1, 30.0),
+            stuck_s: ranged(c, 22, 0.0, 10.0),
+            offset_limit_mps2: ranged(c, 24, 0.01, 1.0),
+            offset_tau_s: ranged(c, 26, 1.0, 60.0),
+            fault_hold_s: ranged(c, 32, 0.0, 30.0),
+        };
+        cfg
     } else {
-        Config {
-            rate_hz: f64_at(c, 1),
-            lsb_mps2: f64_at(c, 9),
-            full_scale_counts: i32::from_le_bytes([c[17], c[18], c[19], c[20]]),
-            saturation_counts: i32::from_le_bytes([c[18], c[19], c[20], c[21]]),
+        let bridge = BridgeSpec {
+            freq_hz: f64_at(c, 21),
+            damping: f64_at(c, 29),
+        };
+        let mut cfg = Config::new(
             mode,
-            bridges: [BridgeSpec {
-                freq_hz: f64_at(c, 21),
-                damping: f64_at(c, 29),
-            }],
-            levels: Levels {
-                caution_pf: f64_at(c, 37),
-                stop_pf: f64_at(c, 45),
-            },
-            detector: DetectorConfig {
-                trigger_mps2: f64_at(c, 53),
-                quiet_s: f64::from(c[61]),
-                stuck_s: f64::from(c[62]) / 8.0,
-                offset_limit_mps2: 0.2,
-                offset_tau_s: f64::from(c[63]),
-                fault_hold_s: f64::from(c[60]) / 4.0,
-            },
-        }
+            f64_at(c, 1),
+            f64_at(c, 9),
+            i32::from_le_bytes([c[17], c[18], c[19], c[20]]),
+            [bridge],
+        );
+        cfg.saturation_counts = i32::from_le_bytes([c[18], c[19], c[20], c[21]]);
+        cfg.levels = Levels {
+            caution_pf: f64_at(c, 37),
+            stop_pf: f64_at(c, 45),
+        };
+        // the offset limit stays the default
+        cfg.detector.trigger_mps2 = f64_at(c, 53);
+        cfg.detector.quiet_s = f64::from(c[61]);
+        cfg.detector.stuck_s = f64::from(c[62]) / 8.0;
+        cfg.detector.offset_tau_s = f64::from(c[63]);
+        cfg.detector.fault_hold_s = f64::from(c[60]) / 4.0;
+        cfg
     };
     // c[0] bit 2: two components, the azimuth from c[34..36] (0xFFFF: unknown; bit 3 of c[0]
     // with raw bits: any f64, NaN included); c[36]: heartbeat period (0 = none); c[37] bit 0: a

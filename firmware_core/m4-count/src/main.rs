@@ -14,10 +14,10 @@
 use cortex_m::peripheral::{syst::SystClkSource, SYST};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
-use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::alarm::Levels;
 use firmware_core::heapless;
 use firmware_core::table::{Entry, Table};
-use firmware_core::{Azimuth, BridgeSpec, Config, DeckEvaluator, Mode};
+use firmware_core::{Azimuth, BridgeSpec, Config, DeckEvaluator};
 use panic_semihosting as _;
 
 const N1: usize = 1000;
@@ -38,30 +38,22 @@ fn table() -> Table {
     Table::invented(entries)
 }
 
+/// As the host harness: levels no motion here reaches, an event that never ends and a wide
+/// offset limit.
 fn config(trigger: f64) -> Config<1> {
-    Config {
-        rate_hz: 100.0,
-        lsb_mps2: 1e-3,
-        full_scale_counts: 20_000,
-        saturation_counts: 20_000,
-        mode: Mode::Deck,
-        bridges: [BridgeSpec {
-            freq_hz: 2.0,
-            damping: 0.05,
-        }],
-        levels: Levels {
-            caution_pf: 0.999_998,
-            stop_pf: 0.999_999,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: trigger,
-            quiet_s: 1.0e6,
-            stuck_s: 2.0,
-            offset_limit_mps2: 5.0,
-            offset_tau_s: 30.0,
-            fault_hold_s: 10.0,
-        },
-    }
+    let bridge = BridgeSpec {
+        freq_hz: 2.0,
+        damping: 0.05,
+    };
+    let mut c = Config::deck(100.0, 1e-3, 20_000, bridge);
+    c.levels = Levels {
+        caution_pf: 0.999_998,
+        stop_pf: 0.999_999,
+    };
+    c.detector.trigger_mps2 = trigger;
+    c.detector.quiet_s = 1.0e6;
+    c.detector.offset_limit_mps2 = 5.0;
+    c
 }
 
 /// Deterministic record-like signal (same formula as the host harness), counts.

@@ -35,9 +35,11 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m::peripheral::SYST;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
-use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::evaluator::{
+    DEFAULT_BRIDGE_DAMPING, DEFAULT_FULL_SCALE_COUNTS, DEFAULT_LSB_MPS2, DEFAULT_RATE_HZ,
+};
 use firmware_core::message::{self, MAX_FRAME};
-use firmware_core::{BridgeSpec, Config, Evaluator, Message, Mode, Table, DEFAULT_PERIODS};
+use firmware_core::{BridgeSpec, Config, Evaluator, Message, Table, DEFAULT_PERIODS};
 use panic_semihosting as _;
 
 const N: usize = DEFAULT_PERIODS;
@@ -59,30 +61,21 @@ fn samples() -> usize {
     SIGNAL.len() / 4
 }
 
+/// Ground mode with the defaults of `generator replay` (the host side of the comparison),
+/// the trigger given.
 fn config<const B: usize>(freqs: [f64; B], trigger: f64) -> Config<B> {
-    Config {
-        rate_hz: 100.0,
-        lsb_mps2: 1e-4,
-        full_scale_counts: 392_266,
-        saturation_counts: 392_266,
-        mode: Mode::Ground,
-        bridges: freqs.map(|f| BridgeSpec {
-            freq_hz: f,
-            damping: 0.05,
-        }),
-        levels: Levels {
-            caution_pf: 0.1,
-            stop_pf: 0.5,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: trigger,
-            quiet_s: 10.0,
-            stuck_s: 2.0,
-            offset_limit_mps2: 0.2,
-            offset_tau_s: 30.0,
-            fault_hold_s: 10.0,
-        },
-    }
+    let bridges = freqs.map(|f| BridgeSpec {
+        freq_hz: f,
+        damping: DEFAULT_BRIDGE_DAMPING,
+    });
+    let mut c = Config::ground(
+        DEFAULT_RATE_HZ,
+        DEFAULT_LSB_MPS2,
+        DEFAULT_FULL_SCALE_COUNTS,
+        bridges,
+    );
+    c.detector.trigger_mps2 = trigger;
+    c
 }
 
 fn level(l: firmware_core::AlarmLevel) -> &'static str {

@@ -9,8 +9,8 @@
 #![no_main]
 
 use core::hint::black_box;
-use firmware_core::alarm::{DetectorConfig, Levels};
-use firmware_core::{message, Azimuth, BridgeSpec, Config, DeckEvaluator, Mode, Table};
+use firmware_core::alarm::Levels;
+use firmware_core::{message, Azimuth, BridgeSpec, Config, DeckEvaluator, Table};
 
 static TABLE_BYTES: [u8; 16] = [0; 16];
 
@@ -43,28 +43,20 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
 #[no_mangle]
 pub extern "C" fn Reset() -> ! {
     let bytes: &[u8] = black_box(&TABLE_BYTES[..]);
-    let cfg = Config {
-        rate_hz: black_box(100.0),
-        lsb_mps2: black_box(1e-3),
-        full_scale_counts: black_box(20_000),
-        saturation_counts: black_box(20_000),
-        mode: Mode::Deck,
-        bridges: [BridgeSpec {
-            freq_hz: black_box(2.0),
-            damping: 0.05,
-        }],
-        levels: Levels {
-            caution_pf: black_box(0.1),
-            stop_pf: black_box(0.5),
-        },
-        detector: DetectorConfig {
-            trigger_mps2: 0.1,
-            quiet_s: 10.0,
-            stuck_s: 2.0,
-            offset_limit_mps2: 0.2,
-            offset_tau_s: 30.0,
-            fault_hold_s: 10.0,
-        },
+    let bridge = BridgeSpec {
+        freq_hz: black_box(2.0),
+        damping: 0.05,
+    };
+    let mut cfg = Config::deck(
+        black_box(100.0),
+        black_box(1e-3),
+        black_box(20_000),
+        bridge,
+    );
+    cfg.saturation_counts = black_box(20_000);
+    cfg.levels = Levels {
+        caution_pf: black_box(0.1),
+        stop_pf: black_box(0.5),
     };
     let az = if black_box(true) {
         Azimuth::Degrees(black_box(30.0))

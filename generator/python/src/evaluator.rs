@@ -6,6 +6,9 @@
 //! (what a gateway sees), as the dicts of `generator decode`.
 
 use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::evaluator::{
+    DEFAULT_BRIDGE_DAMPING, DEFAULT_FULL_SCALE_COUNTS, DEFAULT_LSB_MPS2, DEFAULT_RATE_HZ,
+};
 use firmware_core::message::{self, MAX_FRAME};
 use firmware_core::{BridgeSpec, Config as CoreConfig, Evaluator as Core, Mode, DEFAULT_PERIODS};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
@@ -56,10 +59,14 @@ pub(crate) struct Config {
 #[pymethods]
 impl Config {
     #[new]
-    #[pyo3(signature = (bridge_freq, mode="deck", bridge_damping=0.05, rate_hz=100.0,
-        lsb_mps2=1e-4, full_scale_counts=392_266, saturation_counts=None, caution_pf=0.1,
-        stop_pf=0.5, trigger_mps2=0.05, quiet_s=10.0, stuck_s=2.0, offset_limit_mps2=0.2,
-        offset_tau_s=30.0, fault_hold_s=None))]
+    #[pyo3(signature = (bridge_freq, mode="deck", bridge_damping=DEFAULT_BRIDGE_DAMPING,
+        rate_hz=DEFAULT_RATE_HZ, lsb_mps2=DEFAULT_LSB_MPS2,
+        full_scale_counts=DEFAULT_FULL_SCALE_COUNTS, saturation_counts=None,
+        caution_pf=Levels::default().caution_pf, stop_pf=Levels::default().stop_pf,
+        trigger_mps2=DetectorConfig::default().trigger_mps2,
+        quiet_s=DetectorConfig::default().quiet_s, stuck_s=DetectorConfig::default().stuck_s,
+        offset_limit_mps2=DetectorConfig::default().offset_limit_mps2,
+        offset_tau_s=DetectorConfig::default().offset_tau_s, fault_hold_s=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         bridge_freq: f64,
@@ -112,33 +119,36 @@ impl Config {
 
 impl Config {
     fn core(&self) -> CoreConfig<1> {
-        CoreConfig {
-            rate_hz: self.rate_hz,
-            lsb_mps2: self.lsb_mps2,
-            full_scale_counts: self.full_scale_counts,
-            saturation_counts: self.saturation_counts,
-            mode: if self.mode == "ground" {
-                Mode::Ground
-            } else {
-                Mode::Deck
-            },
-            bridges: [BridgeSpec {
-                freq_hz: self.bridge_freq,
-                damping: self.bridge_damping,
-            }],
-            levels: Levels {
-                caution_pf: self.caution_pf,
-                stop_pf: self.stop_pf,
-            },
-            detector: DetectorConfig {
-                trigger_mps2: self.trigger_mps2,
-                quiet_s: self.quiet_s,
-                stuck_s: self.stuck_s,
-                offset_limit_mps2: self.offset_limit_mps2,
-                offset_tau_s: self.offset_tau_s,
-                fault_hold_s: self.fault_hold_s,
-            },
-        }
+        let mode = if self.mode == "ground" {
+            Mode::Ground
+        } else {
+            Mode::Deck
+        };
+        let bridge = BridgeSpec {
+            freq_hz: self.bridge_freq,
+            damping: self.bridge_damping,
+        };
+        let mut c = CoreConfig::new(
+            mode,
+            self.rate_hz,
+            self.lsb_mps2,
+            self.full_scale_counts,
+            [bridge],
+        );
+        c.saturation_counts = self.saturation_counts;
+        c.levels = Levels {
+            caution_pf: self.caution_pf,
+            stop_pf: self.stop_pf,
+        };
+        c.detector = DetectorConfig {
+            trigger_mps2: self.trigger_mps2,
+            quiet_s: self.quiet_s,
+            stuck_s: self.stuck_s,
+            offset_limit_mps2: self.offset_limit_mps2,
+            offset_tau_s: self.offset_tau_s,
+            fault_hold_s: self.fault_hold_s,
+        };
+        c
     }
 }
 

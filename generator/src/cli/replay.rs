@@ -3,7 +3,8 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use firmware_core::alarm::{DetectorConfig, Levels};
-use firmware_core::{BridgeSpec, Mode};
+use firmware_core::evaluator::{DEFAULT_BRIDGE_DAMPING, DEFAULT_LSB_MPS2, DEFAULT_RATE_HZ};
+use firmware_core::Mode;
 
 use super::{emit, load_scaled, write_err, CliError};
 use crate::config::{self, RecordSource};
@@ -43,38 +44,38 @@ pub struct ReplayArgs {
     #[arg(long)]
     pub bridge_freq: f64,
     /// Bridge damping ratio.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = DEFAULT_BRIDGE_DAMPING)]
     pub bridge_zeta: f64,
     /// Sensor on the deck or on the ground.
     #[arg(long, value_enum, default_value_t = SensorMode::Deck)]
     pub mode: SensorMode,
     /// Device sample rate (Hz, 50..1000); the record is resampled linearly to it.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = DEFAULT_RATE_HZ)]
     pub rate: f64,
     /// Fragility table (.drft); default: the baked tables/derailment_fragility.drft.
     #[arg(long)]
     pub table: Option<PathBuf>,
     /// Sensor resolution: m/s2 per count.
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = DEFAULT_LSB_MPS2)]
     pub counts_scale: f64,
     /// Sensor range: clip level in m/s2 (full scale = clip / counts-scale counts).
-    #[arg(long, default_value_t = 39.2266)]
+    #[arg(long, default_value_t = replay::DEFAULT_CLIP_MPS2)]
     pub clip: f64,
     /// Caution level on p_f.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = Levels::default().caution_pf)]
     pub caution: f64,
     /// Stop level on p_f.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = Levels::default().stop_pf)]
     pub stop: f64,
     /// Event trigger (m/s2).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = DetectorConfig::default().trigger_mps2)]
     pub trigger: f64,
-    /// Quiet time that ends an event (s).
-    #[arg(long, default_value_t = 10.0)]
+    /// Quiet time that ends an event (s); also the fault hold time.
+    #[arg(long, default_value_t = DetectorConfig::default().quiet_s)]
     pub quiet: f64,
     /// Unchanged-value time that flags a stuck sensor, also the window of the frozen-ADC
     /// check (s, > 0 and at least 16 samples).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = DetectorConfig::default().stuck_s)]
     pub stuck: f64,
     /// Quiet tail (noise of -1, 0, +1 counts) appended after the record (s); default quiet + 1 s.
     #[arg(long)]
@@ -222,7 +223,7 @@ pub fn run(a: ReplayArgs) -> Result<(), CliError> {
     let stuck = config::in_range("--stuck", a.stuck, 0.0, replay::MAX_TIME_S, "s")?;
     let tail = match a.tail {
         Some(t) => config::in_range("--tail", t, 0.0, replay::MAX_TIME_S, "s")?,
-        None => quiet + 1.0,
+        None => replay::default_tail_s(quiet),
     };
     let trigger = config::positive("--trigger", a.trigger)?;
     let trigger = config::in_range("--trigger", trigger, 0.0, config::MAX_PGA_MPS2, "m/s2")?;
@@ -232,31 +233,18 @@ pub fn run(a: ReplayArgs) -> Result<(), CliError> {
         SensorMode::Deck => Mode::Deck,
         SensorMode::Ground => Mode::Ground,
     };
-    let cfg = ReplayConfig {
-        rate_hz: rate,
-        mode,
-        bridge: BridgeSpec {
-            freq_hz: freq,
-            damping: zeta,
-        },
-        sensor: Sensor::new(a.counts_scale, a.clip)?,
-        levels: Levels {
-            caution_pf: caution,
-            stop_pf: stop,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: trigger,
-            quiet_s: quiet,
-            stuck_s: stuck,
-            offset_limit_mps2: 0.2,
-            offset_tau_s: 30.0,
-            fault_hold_s: quiet,
-        },
-        tail_s: tail,
-        start_utc_us: None,
-        heartbeat_samples: 0,
+    let mut cfg = ReplayConfig::defaults(mode, freq, zeta);
+    cfg.rate_hz = rate;
+    cfg.sensor = Sensor::new(a.counts_scale, a.clip)?;
+    cfg.levels = Levels {
+        caution_pf: caution,
+        stop_pf: stop,
     };
-    let mut cfg = cfg;
+    cfg.detector.trigger_mps2 = trigger;
+    cfg.detector.quiet_s = quiet;
+    cfg.detector.stuck_s = stuck;
+    cfg.detector.fault_hold_s = quiet;
+    cfg.tail_s = tail;
     if let Some(u) = &a.start_utc {
         cfg.start_utc_us = Some(decode::parse_utc(u).ok_or_else(|| {
             argument(
