@@ -374,17 +374,100 @@ fn trapezoid(y: &[f64], h: f64) -> f64 {
     h * (y.iter().sum::<f64>() - 0.5 * (y[0] + y[y.len() - 1]))
 }
 
-/// Housner spectrum intensity SI = ∫_{0.1}^{2.5} PSV(T, ξ) dT (m), trapezoid on the 241-period
-/// grid, no 1/2.4 factor.
-pub fn si(acc: &[f64], dt: f64, zeta: f64) -> f64 {
-    let t = si_periods();
-    let sd = sd_spectrum(acc, dt, &t, zeta);
-    let psv: Vec<f64> = t
+/// Step of the SI period grid, s.
+pub const SI_STEP_S: f64 = 0.01;
+
+/// How the values on a period grid are integrated over the period.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Quadrature {
+    /// Trapezoid on a uniform grid of step `h` (s): `h (Σ y − (y_0 + y_last)/2)`.
+    Uniform(f64),
+    /// `Σ w_j y_j` with one weight (s) per period, e.g. the trapezoid weights of a
+    /// non-uniform grid.
+    Weights(Vec<f64>),
+}
+
+/// The periods of a spectrum intensity and the quadrature over them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SiGrid {
+    /// Periods, s (> 0, increasing).
+    pub periods: Vec<f64>,
+    /// The integral over the periods.
+    pub quadrature: Quadrature,
+}
+
+impl SiGrid {
+    /// The SI of the IMs: the 241 periods 0.10..2.50 s, trapezoid of step 0.01 s.
+    pub fn housner() -> SiGrid {
+        SiGrid {
+            periods: si_periods(),
+            quadrature: Quadrature::Uniform(SI_STEP_S),
+        }
+    }
+
+    /// ∫ y dT of the values `y` on the grid's periods.
+    pub fn integral(&self, y: &[f64]) -> f64 {
+        match &self.quadrature {
+            Quadrature::Uniform(h) => trapezoid(y, *h),
+            Quadrature::Weights(w) => w.iter().zip(y).map(|(w, y)| w * y).sum(),
+        }
+    }
+}
+
+/// Running spectrum intensity on `grid` after each sample k of `acc` (m/s², step `dt` s):
+/// SI_k = ∫ ω Sd_k(T) dT (m) with Sd_k(T) = max |x(T)| over the samples `start..=k` (0 before
+/// `start`; the oscillators run from rest at sample 0), damping `zeta`. Non-decreasing; one
+/// value per sample.
+///
+/// On [`SiGrid::housner`] with `start` = 0 its last value is [`si`], the SI of the IMs,
+/// bit for bit: the recursion groups its terms as the spectrum's oscillator loop does, so
+/// the peaks are the same bits, and the integral is the same trapezoid.
+pub fn running_si(acc: &[f64], dt: f64, grid: &SiGrid, zeta: f64, start: usize) -> Vec<f64> {
+    let w: Vec<f64> = grid
+        .periods
         .iter()
-        .zip(&sd)
-        .map(|(t, d)| 2.0 * std::f64::consts::PI / t * d)
+        .map(|t| 2.0 * std::f64::consts::PI / t)
         .collect();
-    trapezoid(&psv, 0.01)
+    let c: Vec<NjCoefficients> = w
+        .iter()
+        .map(|&w| NjCoefficients::new(w, zeta, dt))
+        .collect();
+    let n = w.len();
+    let (mut x, mut v, mut m) = (vec![0.0; n], vec![0.0; n], vec![0.0_f64; n]);
+    let mut psv = vec![0.0; n];
+    let mut out = Vec::with_capacity(acc.len());
+    for k in 0..acc.len() {
+        if k > 0 {
+            let (a0, a1) = (acc[k - 1], acc[k]);
+            for (j, c) in c.iter().enumerate() {
+                // the grouping of `run_chunk`, so that the peaks are the same bits
+                let nx = c.a11 * x[j] + c.a12 * v[j] + (c.b11 * a0 + c.b12 * a1);
+                let nv = c.a21 * x[j] + c.a22 * v[j] + (c.b21 * a0 + c.b22 * a1);
+                x[j] = nx;
+                v[j] = nv;
+            }
+        }
+        if k >= start {
+            for j in 0..n {
+                let ax = x[j].abs();
+                if ax > m[j] {
+                    m[j] = ax;
+                }
+                psv[j] = w[j] * m[j];
+            }
+        }
+        out.push(grid.integral(&psv));
+    }
+    out
+}
+
+/// Housner spectrum intensity SI = ∫_{0.1}^{2.5} PSV(T, ξ) dT (m), trapezoid on the 241-period
+/// grid, no 1/2.4 factor: the last value of [`running_si`] on [`SiGrid::housner`].
+pub fn si(acc: &[f64], dt: f64, zeta: f64) -> f64 {
+    running_si(acc, dt, &SiGrid::housner(), zeta, 0)
+        .last()
+        .copied()
+        .unwrap_or(0.0)
 }
 
 /// Damping ratio of Katayama's SI, the SI of Japanese SI sensors: h = 0.2.
@@ -473,8 +556,8 @@ fn spectral_ims(acc: &[f64], dt: f64, zeta: f64) -> Ims {
     out.psv = peak_abs(&psv);
     out.psa = peak_abs(&psa);
     // SI grid T = 0.10..2.50 is indices 5..=245 of the 0.05..5.00 grid.
-    out.si = trapezoid(&psv[5..=245], 0.01);
-    out.asi = trapezoid(&psa[5..=245], 0.01);
+    out.si = trapezoid(&psv[5..=245], SI_STEP_S);
+    out.asi = trapezoid(&psa[5..=245], SI_STEP_S);
     out
 }
 

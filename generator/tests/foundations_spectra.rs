@@ -300,3 +300,40 @@ proptest::proptest! {
         }
     }
 }
+
+/// The running SI: on the IMs' grid its last value is the SI that `ims` computes through the
+/// lane-chunked spectrum (another loop), bit for bit; each value k is the SI of the first k + 1
+/// samples; peaks counted from `start` only give 0 before it and never more than all peaks;
+/// a weighted quadrature with the uniform trapezoid's weights agrees with it to rounding.
+#[test]
+fn running_si_ends_on_the_si_and_restarts_at_start() {
+    let dt = 0.01;
+    let a = test_motion(dt, 2000);
+    let grid = spectra::SiGrid::housner();
+    let run = spectra::running_si(&a, dt, &grid, 0.05, 0);
+    assert_eq!(run.len(), a.len());
+    assert_eq!(run.last().copied(), Some(spectra::ims(&a, dt).si));
+    assert!(run.windows(2).all(|w| w[1] >= w[0]));
+    for k in [1, 250, 999] {
+        let prefix = spectra::ims(&a[..=k], dt).si;
+        assert_eq!(run[k], prefix, "sample {k}");
+    }
+    // peaks from `start`: zero before, never above the whole record's
+    let start = 1000;
+    let late = spectra::running_si(&a, dt, &grid, 0.05, start);
+    assert!(late[..start].iter().all(|&s| s == 0.0));
+    assert!(late[start] > 0.0);
+    assert!(late.iter().zip(&run).all(|(l, r)| l <= r));
+    // the same grid as weights: h/2 at the ends, h inside
+    let n = grid.periods.len();
+    let w: Vec<f64> = (0..n)
+        .map(|j| if j == 0 || j == n - 1 { 0.005 } else { 0.01 })
+        .collect();
+    let weighted = spectra::SiGrid {
+        periods: grid.periods.clone(),
+        quadrature: spectra::Quadrature::Weights(w),
+    };
+    let alt = spectra::running_si(&a, dt, &weighted, 0.05, 0);
+    let last = *run.last().unwrap();
+    assert!((alt.last().unwrap() - last).abs() <= 1e-13 * last);
+}

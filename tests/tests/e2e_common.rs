@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 use firmware_core::spectrum::{grid_period, trapezoid_weight, SI_DAMPING};
 use firmware_core::table::{Entry, Table};
 use firmware_core::DEFAULT_PERIODS;
-use generator::spectra::NjCoefficients;
+use generator::spectra::{running_si, Quadrature, SiGrid};
 
 /// One component of one record file.
 pub struct Rec {
@@ -145,27 +145,16 @@ pub fn phi(z: f64) -> f64 {
     0.5 * libm::erfc(-z / std::f64::consts::SQRT_2)
 }
 
-/// The generator's float64 running SI on the firmware's period grid: Nigam-Jennings
-/// (generator::spectra) per period, running max |x| from sample `start` on, PSV = ω Sd,
-/// trapezoid weights of the grid. Entry k is the SI after sample k.
+/// The generator's float64 running SI (`generator::spectra::running_si`) on the firmware's
+/// period grid with the firmware's trapezoid weights: running max |x| from sample `start` on,
+/// PSV = ω Sd. Entry k is the SI after sample k.
 pub fn running_si_f64(acc: &[f64], dt: f64, start: usize) -> Vec<f64> {
     let n = DEFAULT_PERIODS;
-    let p: Vec<f64> = (0..n).map(|i| grid_period(i, n).unwrap()).collect();
-    let mut si = vec![0.0; acc.len()];
-    for (i, &t) in p.iter().enumerate() {
-        let w = 2.0 * std::f64::consts::PI / t;
-        let c = NjCoefficients::new(w, SI_DAMPING, dt);
-        let k = trapezoid_weight(&p, i) * w;
-        let (mut x, mut v, mut m) = (0.0f64, 0.0f64, 0.0f64);
-        for j in 0..acc.len() {
-            if j > 0 {
-                (x, v) = c.step(x, v, acc[j - 1], acc[j]);
-            }
-            if j >= start {
-                m = m.max(x.abs());
-            }
-            si[j] += k * m;
-        }
-    }
-    si
+    let periods: Vec<f64> = (0..n).map(|i| grid_period(i, n).unwrap()).collect();
+    let weights = (0..n).map(|i| trapezoid_weight(&periods, i)).collect();
+    let grid = SiGrid {
+        periods,
+        quadrature: Quadrature::Weights(weights),
+    };
+    running_si(acc, dt, &grid, SI_DAMPING, start)
 }

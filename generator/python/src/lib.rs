@@ -16,7 +16,7 @@ use std::path::PathBuf;
 use firmware_core::{Fragility, Table};
 use generator::bridge::{self, Sdof};
 use generator::records::{self, Record, RecordError, RecordMeta};
-use generator::spectra::{self, Ims, NjCoefficients};
+use generator::spectra::{self, Ims, SiGrid};
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -341,48 +341,11 @@ fn spectrum<'py>(
     ))
 }
 
-/// Running SI (m) after each sample: SI_k = ∫ ω Sd_k(T) dT over T = 0.10..2.50 s (trapezoid,
-/// 241 periods, step 0.01 s), Sd_k(T) = max over samples 0..=k of |x(T)|.
-///
-/// The f64 counterpart of the evaluator's fixed-point running SI; its last value is
-/// `ims(acc, dt, damping=damping)["si"]`, bit for bit (the same recursion, the same order of
-/// operations and the same trapezoid).
-fn running_si_of(acc: &[f64], dt: f64, zeta: f64) -> Vec<f64> {
-    let t = spectra::si_periods();
-    let c: Vec<NjCoefficients> = t
-        .iter()
-        .map(|t| NjCoefficients::new(2.0 * std::f64::consts::PI / t, zeta, dt))
-        .collect();
-    let w: Vec<f64> = t.iter().map(|t| 2.0 * std::f64::consts::PI / t).collect();
-    let n = t.len();
-    let (mut x, mut v, mut m) = (vec![0.0; n], vec![0.0; n], vec![0.0_f64; n]);
-    let mut psv = vec![0.0; n];
-    let mut out = Vec::with_capacity(acc.len());
-    out.push(0.0);
-    for pair in acc.windows(2) {
-        let (a0, a1) = (pair[0], pair[1]);
-        for j in 0..n {
-            let c = &c[j];
-            // the grouping of spectra's oscillator loop, so that the peaks are the same bits
-            let nx = c.a11 * x[j] + c.a12 * v[j] + (c.b11 * a0 + c.b12 * a1);
-            let nv = c.a21 * x[j] + c.a22 * v[j] + (c.b21 * a0 + c.b22 * a1);
-            x[j] = nx;
-            v[j] = nv;
-            let ax = nx.abs();
-            if ax > m[j] {
-                m[j] = ax;
-            }
-            psv[j] = w[j] * m[j];
-        }
-        // spectra's trapezoid: h (Σ y − (y_0 + y_last)/2)
-        out.push(0.01 * (psv.iter().sum::<f64>() - 0.5 * (psv[0] + psv[n - 1])));
-    }
-    out
-}
-
 /// Running spectrum intensity SI_k (m) after each sample k of `acc` (m/s², step `dt` s): the
 /// SI definition of `ims` (5 % by default, PSV, 0.10..2.50 s, trapezoid) with each Sd the
-/// peak so far. Non-decreasing; the last value is the record's SI.
+/// peak so far (`generator::spectra::running_si`). Non-decreasing; the last value is the
+/// record's SI, `ims(acc, dt, damping=damping)["si"]` bit for bit. The f64 counterpart of the
+/// evaluator's fixed-point running SI.
 #[pyfunction]
 #[pyo3(signature = (acc, dt=None, damping=0.05))]
 fn running_si<'py>(
@@ -393,7 +356,7 @@ fn running_si<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let s = signal(acc, dt)?;
     let zeta = check_damping("damping", damping)?;
-    let out = py.detach(move || running_si_of(&s.acc, s.dt, zeta));
+    let out = py.detach(move || spectra::running_si(&s.acc, s.dt, &SiGrid::housner(), zeta, 0));
     Ok(PyArray1::from_vec(py, out))
 }
 
