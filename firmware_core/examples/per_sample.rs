@@ -14,25 +14,14 @@
 //! The table used here is built explicitly (flat α = 0.3 m, β = 0.4): invented values for
 //! measuring cost only.
 use firmware_core::alarm::Levels;
-use firmware_core::table::{Entry, Table};
+use firmware_core::table::Table;
 use firmware_core::{BridgeSpec, Config, Evaluator, Mode, DEFAULT_PERIODS};
 use std::hint::black_box;
 
 const N: usize = DEFAULT_PERIODS;
 
 fn table() -> Table {
-    let mut entries = heapless::Vec::new();
-    for f in [0.5f32, 5.0] {
-        let _ = entries.push(Entry {
-            f_hz: f,
-            ln_alpha: 0.3f32.ln(),
-            beta: 0.4,
-            n_records: 2, // the fewest the table bounds accept (values invented)
-            n_censored: 0,
-            mean_si_l_m: 0.3,
-        });
-    }
-    Table::invented(entries)
+    Table::invented_flat(0.3, 0.4)
 }
 
 /// Levels no motion here reaches, an event that never ends and a wide offset limit: the cost

@@ -1,31 +1,17 @@
 //! Puts `memory.x` on the linker search path and prepares the two embedded inputs in OUT_DIR:
 //!
 //! * `table.drft`: `$M4_TABLE` if set, else the baked `../../tables/derailment_fragility.drft`,
-//!   else a TEST table with invented values (ln α = ln(0.25 + 0.04 f) m, β = 0.35, the same as
-//!   `firmware_ffi`'s `test_table` example) — the binary prints which (`M4_TABLE_KIND`).
+//!   else a TEST table with invented values (`Table::invented_sloped`, as `firmware_ffi`'s
+//!   `test_table` example) — the binary prints which (`M4_TABLE_KIND`).
 //! * `signal.bin`: little-endian i32 sensor counts (1e-4 m/s² per count, 100 Hz) from
 //!   `$M4_SIGNAL` (one integer per line, as `generator replay --counts` writes), else a
 //!   deterministic synthetic signal (three sines under a growing envelope, then a ±1 count tail).
 use std::path::{Path, PathBuf};
 
-use firmware_core::heapless;
-use firmware_core::table::{Entry, Table, MAX_TABLE_BYTES};
+use firmware_core::table::{Table, MAX_TABLE_BYTES};
 
 fn test_table() -> Vec<u8> {
-    let mut entries = heapless::Vec::new();
-    for i in 0..19u8 {
-        let f = 0.5 + 0.25 * f64::from(i);
-        let alpha = 0.25 + 0.04 * f;
-        let _ = entries.push(Entry {
-            f_hz: f as f32,
-            ln_alpha: alpha.ln() as f32,
-            beta: 0.35,
-            n_records: 2, // the fewest the table bounds accept (values invented)
-            n_censored: 0,
-            mean_si_l_m: alpha as f32,
-        });
-    }
-    let t = Table::invented(entries);
+    let t = Table::invented_sloped();
     let mut buf = [0u8; MAX_TABLE_BYTES];
     let n = t.encode(&mut buf).expect("valid test table");
     buf[..n].to_vec()

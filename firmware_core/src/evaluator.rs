@@ -1511,13 +1511,7 @@ mod tests {
         let mut c = config(Mode::Ground, bridges);
         c.detector.trigger_mps2 = LSB; // event from the first non-zero sample
         let mut ev = Evaluator::<N, 2>::new(&c, &flat_table()).unwrap();
-        let mut refs: Vec<(ReferenceSdof, RefBank)> = bridges
-            .iter()
-            .map(|b| {
-                let e = ExactCoefficients::design(1.0 / b.freq_hz, b.damping, RATE).unwrap();
-                (ReferenceSdof::new(e), RefBank::new(RATE))
-            })
-            .collect();
+        let mut refs = reference_channels(&bridges);
         let mut si_ref = [0.0; 2];
         for i in 0..3000 {
             let t = i as f64 / RATE;
@@ -1545,6 +1539,17 @@ mod tests {
             (1500.0 * env * p1.sin()).round() as i32,
             (900.0 * env * p2.sin() + 300.0 * (2.0 * PI * 1.7 * t).sin()).round() as i32,
         )
+    }
+
+    /// Per bridge, the f64 bridge filter and the f64 bank of a ground-mode channel.
+    fn reference_channels(bridges: &[BridgeSpec]) -> Vec<(ReferenceSdof, RefBank)> {
+        bridges
+            .iter()
+            .map(|b| {
+                let e = ExactCoefficients::design(1.0 / b.freq_hz, b.damping, RATE).unwrap();
+                (ReferenceSdof::new(e), RefBank::new(RATE))
+            })
+            .collect()
     }
 
     fn bridge(f: f64) -> BridgeSpec {
@@ -1596,13 +1601,7 @@ mod tests {
         c.detector.trigger_mps2 = LSB;
         let azimuths = az.map(Azimuth::Degrees);
         let mut ev = Evaluator::<N, 3>::new_two_axis(&c, &flat_table(), &azimuths).unwrap();
-        let mut refs: Vec<(ReferenceSdof, RefBank)> = bridges
-            .iter()
-            .map(|b| {
-                let e = ExactCoefficients::design(1.0 / b.freq_hz, b.damping, RATE).unwrap();
-                (ReferenceSdof::new(e), RefBank::new(RATE))
-            })
-            .collect();
+        let mut refs = reference_channels(&bridges);
         let mut si_ref = [0.0; 3];
         for i in 0..3000 {
             let (a1, a2) = pair(i);

@@ -211,6 +211,49 @@ impl Table {
         }
     }
 
+    /// [`Table::invented`] with the same α (m) and β at 0.5 and 5 Hz, two records each (the
+    /// fewest the bounds accept): a table for exercising and measuring the code.
+    #[cfg(any(test, feature = "testing"))]
+    pub fn invented_flat(alpha_m: f32, beta: f32) -> Table {
+        let mut entries = Vec::new();
+        for f_hz in [0.5, 5.0] {
+            let e = Entry {
+                f_hz,
+                ln_alpha: libm::logf(alpha_m),
+                beta,
+                n_records: 2,
+                n_censored: 0,
+                mean_si_l_m: alpha_m,
+            };
+            // two entries always fit
+            let _ = entries.push(e);
+        }
+        Table::invented(entries)
+    }
+
+    /// [`Table::invented`] at f = 0.5..5 Hz in steps of 0.25 Hz with α = 0.25 + 0.04 f m and
+    /// β = 0.35 + 0.05 sin f, 22 records each: the TEST table of the end-to-end tests and of
+    /// the C and Cortex-M4 examples when no baked table exists.
+    #[cfg(any(test, feature = "testing"))]
+    pub fn invented_sloped() -> Table {
+        let mut entries = Vec::new();
+        for i in 0..19u8 {
+            let f = 0.5 + 0.25 * f64::from(i);
+            let alpha = 0.25 + 0.04 * f;
+            let e = Entry {
+                f_hz: f as f32,
+                ln_alpha: libm::log(alpha) as f32,
+                beta: (0.35 + 0.05 * libm::sin(f)) as f32,
+                n_records: 22,
+                n_censored: 0,
+                mean_si_l_m: alpha as f32,
+            };
+            // 19 entries fit MAX_ENTRIES
+            let _ = entries.push(e);
+        }
+        Table::invented(entries)
+    }
+
     /// Checks definition and entries (the checks [`Table::decode`] applies after the CRC).
     pub fn validate(&self) -> Result<(), Error> {
         if self.definition != SiDefinition::REFERENCE {
@@ -392,26 +435,13 @@ mod tests {
                 })
                 .unwrap();
         }
-        Table {
-            definition: SiDefinition::REFERENCE,
-            vehicle: String::try_from("test-vehicle").unwrap(),
-            track: String::try_from("test-track").unwrap(),
-            speed_kmh: 300.0,
-            wheel_lift_m: 0.028,
-            campaign: Campaign {
-                ground_set: String::try_from("test-set").unwrap(),
-                components: 1,
-                bridge_damping: 0.05,
-                pga_start_mps2: 1.0,
-                pga_step_mps2: 0.1,
-                pga_cap_mps2: 20.0,
-                bisection_steps: 0,
-                dt_s: 1e-4,
-                fit: FitMethod::Moments,
-            },
-            records_sha256: [7; 32],
-            entries,
-        }
+        // distinct names and a non-zero hash: a round trip that mixed them up would show
+        let mut t = Table::invented(entries);
+        t.vehicle = String::try_from("test-vehicle").unwrap();
+        t.track = String::try_from("test-track").unwrap();
+        t.campaign.ground_set = String::try_from("test-set").unwrap();
+        t.records_sha256 = [7; 32];
+        t
     }
 
     #[test]

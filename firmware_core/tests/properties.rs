@@ -90,6 +90,23 @@ fn encode(t: &Table) -> Vec<u8> {
     buf[..n].to_vec()
 }
 
+/// A test table of invented values: ln α = -1 (α = 0.37 m), β = 0.4 at 0.5 and 5 Hz.
+fn flat_table() -> Table {
+    let mut entries = HVec::new();
+    for f_hz in [0.5, 5.0] {
+        let e = Entry {
+            f_hz,
+            ln_alpha: -1.0,
+            beta: 0.4,
+            n_records: 2,
+            n_censored: 0,
+            mean_si_l_m: 0.4,
+        };
+        entries.push(e).unwrap();
+    }
+    Table::invented(entries)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
@@ -206,25 +223,7 @@ proptest! {
         x in prop::collection::vec((any::<i32>(), 0u8..4, 0u32..3), 1..800),
         ground in any::<bool>(),
     ) {
-        let table = {
-            let mut entries = HVec::new();
-            entries.push(Entry { f_hz: 0.5, ln_alpha: -1.0, beta: 0.4, n_records: 2, n_censored: 0, mean_si_l_m: 0.4 }).unwrap();
-            entries.push(Entry { f_hz: 5.0, ln_alpha: -1.0, beta: 0.4, n_records: 2, n_censored: 0, mean_si_l_m: 0.4 }).unwrap();
-            Table {
-                definition: SiDefinition::REFERENCE,
-                vehicle: String::new(),
-                track: String::new(),
-                speed_kmh: 300.0,
-                wheel_lift_m: 0.028,
-                campaign: Campaign {
-                    ground_set: String::new(), components: 1, bridge_damping: 0.05,
-                    pga_start_mps2: 1.0, pga_step_mps2: 0.1, pga_cap_mps2: 20.0,
-                    bisection_steps: 0, dt_s: 1e-4, fit: FitMethod::Moments,
-                },
-                records_sha256: [0; 32],
-                entries,
-            }
-        };
+        let table = flat_table();
         let mode = if ground { Mode::Ground } else { Mode::Deck };
         let mut cfg = Config::new(mode, 100.0, 1e-3, 1 << 19, [BridgeSpec { freq_hz: 1.7, damping: 0.05 }]);
         cfg.detector = DetectorConfig { quiet_s: 0.5, stuck_s: 0.2, offset_limit_mps2: 1.0, offset_tau_s: 5.0, fault_hold_s: 0.5, ..DetectorConfig::default() };
@@ -312,23 +311,7 @@ proptest! {
         quiet in maybe(0.5..60.0),
         ground in any::<bool>(),
     ) {
-        let mut entries = HVec::new();
-        entries.push(Entry { f_hz: 0.5, ln_alpha: -1.0, beta: 0.4, n_records: 2, n_censored: 0, mean_si_l_m: 0.4 }).unwrap();
-        entries.push(Entry { f_hz: 5.0, ln_alpha: -1.0, beta: 0.4, n_records: 2, n_censored: 0, mean_si_l_m: 0.4 }).unwrap();
-        let table = Table {
-            definition: SiDefinition::REFERENCE,
-            vehicle: String::new(),
-            track: String::new(),
-            speed_kmh: 300.0,
-            wheel_lift_m: 0.028,
-            campaign: Campaign {
-                ground_set: String::new(), components: 1, bridge_damping: 0.05,
-                pga_start_mps2: 1.0, pga_step_mps2: 0.1, pga_cap_mps2: 20.0,
-                bisection_steps: 0, dt_s: 1e-4, fit: FitMethod::Moments,
-            },
-            records_sha256: [0; 32],
-            entries,
-        };
+        let table = flat_table();
         let mode = if ground { Mode::Ground } else { Mode::Deck };
         let mut cfg = Config::new(mode, rate, lsb, fs, [BridgeSpec { freq_hz: f, damping: xi }]);
         cfg.saturation_counts = sat;

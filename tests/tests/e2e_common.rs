@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use firmware_core::spectrum::{grid_period, trapezoid_weight, SI_DAMPING};
-use firmware_core::table::{Entry, Table};
+use firmware_core::table::Table;
 use firmware_core::DEFAULT_PERIODS;
 use generator::spectra::{running_si, Quadrature, SiGrid};
 
@@ -95,23 +95,7 @@ pub fn table() -> (Table, bool) {
             .unwrap_or_else(|e| panic!("{}: refused by firmware_core: {e}", p.display()));
         return (t, true);
     }
-    let mut entries = firmware_core::heapless::Vec::new();
-    for i in 0..19 {
-        let f = 0.5 + 0.25 * f64::from(i);
-        let (la, b) = ((0.25 + 0.04 * f).ln(), 0.35 + 0.05 * f.sin());
-        entries
-            .push(Entry {
-                f_hz: f as f32,
-                ln_alpha: la as f32,
-                beta: b as f32,
-                n_records: 22,
-                n_censored: 0,
-                mean_si_l_m: la.exp() as f32,
-            })
-            .unwrap();
-    }
-    let t = Table::invented(entries);
-    (t, false)
+    (Table::invented_sloped(), false)
 }
 
 /// ln α and β at `f`, linear in f between the table's entries, in f64 (the test's own

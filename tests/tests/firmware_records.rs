@@ -11,7 +11,7 @@ use firmware_core::spectrum::{
     grid_period, reference_si, trapezoid_weight, GRID_REL_BOUND, SI_DAMPING,
     SI_FIXED_POINT_REL_BOUND,
 };
-use firmware_core::table::{Entry, Table};
+use firmware_core::table::Table;
 use firmware_core::{normal_cdf, Config, Evaluator, Message, Mode, DEFAULT_PERIODS};
 
 const N: usize = DEFAULT_PERIODS;
@@ -58,29 +58,14 @@ fn counts(acc: &[f64], k: f64) -> Vec<i32> {
         .collect()
 }
 
-/// Invented fragility table (test only): ln α(f) = ln(0.25 + 0.04 f) m, β(f) = 0.35 + 0.05 sin f,
-/// at f = 0.5..5.0 Hz step 0.25 Hz.
+/// The invented values of `Table::invented_sloped` in f64 (the test's own reference):
+/// ln α(f) = ln(0.25 + 0.04 f) m, β(f) = 0.35 + 0.05 sin f, at f = 0.5..5.0 Hz step 0.25 Hz.
 fn table_fn(f: f64) -> (f64, f64) {
     ((0.25 + 0.04 * f).ln(), 0.35 + 0.05 * f.sin())
 }
 
 fn test_table() -> Table {
-    let mut entries = firmware_core::heapless::Vec::new();
-    for i in 0..19 {
-        let f = 0.5 + 0.25 * f64::from(i);
-        let (la, b) = table_fn(f);
-        entries
-            .push(Entry {
-                f_hz: f as f32,
-                ln_alpha: la as f32,
-                beta: b as f32,
-                n_records: 22,
-                n_censored: 0,
-                mean_si_l_m: la.exp() as f32,
-            })
-            .unwrap();
-    }
-    let mut t = Table::invented(entries);
+    let mut t = Table::invented_sloped();
     // both horizontal components of each record are streamed
     t.campaign.components = 2;
     t

@@ -314,6 +314,14 @@ fn core_code(e: Error) -> i32 {
     DRFT_ERR_CORE_BASE - k as i32
 }
 
+/// What the per-sample calls return on a null evaluator: no level, the invalid bit.
+const NULL_EVALUATOR_OUTPUT: DrftOutput = DrftOutput {
+    level: 0,
+    faults: DRFT_FAULT_INVALID,
+    in_event: 0,
+    pending: 0,
+};
+
 fn output(o: Output) -> DrftOutput {
     DrftOutput {
         level: o.level as u8,
@@ -690,12 +698,7 @@ pub unsafe extern "C" fn drft_push2(ev: *mut DrftEvaluator, axis1: i32, axis2: i
     // SAFETY: as in drft_push.
     match unsafe { ev.as_mut() } {
         Some(e) => e.push2(axis1, axis2),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
@@ -732,12 +735,7 @@ pub unsafe extern "C" fn drft_set_time_base(ev: *mut DrftEvaluator, utc_us: u64)
     // SAFETY: as in drft_push.
     match unsafe { ev.as_mut() } {
         Some(e) => e.set_time_base(utc_us),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
@@ -769,12 +767,7 @@ pub unsafe extern "C" fn drft_push(ev: *mut DrftEvaluator, raw: i32) -> DrftOutp
     // SAFETY: a non-null `ev` points to a live evaluator used by one caller at a time.
     match unsafe { ev.as_mut() } {
         Some(e) => e.push(raw),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
@@ -790,12 +783,7 @@ pub unsafe extern "C" fn drft_report_gap(ev: *mut DrftEvaluator, missing: u32) -
     // SAFETY: as in drft_push.
     match unsafe { ev.as_mut() } {
         Some(e) => e.report_gap(missing),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
@@ -813,12 +801,7 @@ pub unsafe extern "C" fn drft_report_clock(ev: *mut DrftEvaluator, now_us: u64) 
     // SAFETY: as in drft_push.
     match unsafe { ev.as_mut() } {
         Some(e) => e.report_clock(now_us),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 

@@ -2,25 +2,11 @@
 #![allow(unsafe_code)]
 
 use super::*;
-use firmware_core::heapless;
-use firmware_core::table::{Entry, Table, MAX_TABLE_BYTES};
+use firmware_core::table::{Table, MAX_TABLE_BYTES};
 
 /// A test table built here with invented α = 0.3 m, β = 0.4 (exercises the code only).
 fn table_bytes() -> Vec<u8> {
-    let mut entries = heapless::Vec::new();
-    for f in [0.5f32, 5.0] {
-        entries
-            .push(Entry {
-                f_hz: f,
-                ln_alpha: 0.3f32.ln(),
-                beta: 0.4,
-                n_records: 2, // the fewest the table bounds accept (values invented)
-                n_censored: 0,
-                mean_si_l_m: 0.3,
-            })
-            .unwrap();
-    }
-    let t = Table::invented(entries);
+    let t = Table::invented_flat(0.3, 0.4);
     let mut buf = [0u8; MAX_TABLE_BYTES];
     let n = t.encode(&mut buf).unwrap();
     buf[..n].to_vec()

@@ -15,8 +15,7 @@ use cortex_m::peripheral::{syst::SystClkSource, SYST};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use firmware_core::alarm::Levels;
-use firmware_core::heapless;
-use firmware_core::table::{Entry, Table};
+use firmware_core::table::Table;
 use firmware_core::{Azimuth, BridgeSpec, Config, DeckEvaluator};
 use panic_semihosting as _;
 
@@ -24,18 +23,7 @@ const N1: usize = 1000;
 const N2: usize = 3000;
 
 fn table() -> Table {
-    let mut entries = heapless::Vec::new();
-    for f in [0.5f32, 5.0] {
-        let _ = entries.push(Entry {
-            f_hz: f,
-            ln_alpha: -1.204,
-            beta: 0.4,
-            n_records: 2, // the fewest the table bounds accept (values invented)
-            n_censored: 0,
-            mean_si_l_m: 0.3,
-        });
-    }
-    Table::invented(entries)
+    Table::invented_flat(0.3, 0.4)
 }
 
 /// As the host harness: levels no motion here reaches, an event that never ends and a wide
