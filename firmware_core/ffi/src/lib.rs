@@ -58,6 +58,9 @@ use core::ffi::c_char;
 use core::mem::{align_of, size_of};
 
 use firmware_core::alarm::{DetectorConfig, Levels};
+use firmware_core::evaluator::{
+    DEFAULT_BRIDGE_DAMPING, DEFAULT_FULL_SCALE_COUNTS, DEFAULT_LSB_MPS2, DEFAULT_RATE_HZ,
+};
 use firmware_core::message::{self, MAX_FRAME};
 use firmware_core::{
     Azimuth, BridgeSpec, Config, Error, Evaluator, Mode, Output, Status, Table, TableField,
@@ -245,26 +248,21 @@ fn config<const B: usize>(c: &DrftConfig, mode: Mode) -> Config<B> {
             };
         }
     }
-    Config {
-        rate_hz: c.rate_hz,
-        lsb_mps2: c.lsb_mps2,
-        full_scale_counts: c.full_scale_counts,
-        saturation_counts: c.saturation_counts,
-        mode,
-        bridges,
-        levels: Levels {
-            caution_pf: c.caution_pf,
-            stop_pf: c.stop_pf,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: c.trigger_mps2,
-            quiet_s: c.quiet_s,
-            stuck_s: c.stuck_s,
-            offset_limit_mps2: c.offset_limit_mps2,
-            offset_tau_s: c.offset_tau_s,
-            fault_hold_s: c.fault_hold_s,
-        },
-    }
+    let mut cfg = Config::new(mode, c.rate_hz, c.lsb_mps2, c.full_scale_counts, bridges);
+    cfg.saturation_counts = c.saturation_counts;
+    cfg.levels = Levels {
+        caution_pf: c.caution_pf,
+        stop_pf: c.stop_pf,
+    };
+    cfg.detector = DetectorConfig {
+        trigger_mps2: c.trigger_mps2,
+        quiet_s: c.quiet_s,
+        stuck_s: c.stuck_s,
+        offset_limit_mps2: c.offset_limit_mps2,
+        offset_tau_s: c.offset_tau_s,
+        fault_hold_s: c.fault_hold_s,
+    };
+    cfg
 }
 
 /// Azimuths of the first `B` entries (NaN: unknown; missing entries: unknown).
@@ -315,6 +313,14 @@ fn core_code(e: Error) -> i32 {
     let k = CORE_ERRORS.iter().position(|&x| x == e).unwrap_or(99);
     DRFT_ERR_CORE_BASE - k as i32
 }
+
+/// What the per-sample calls return on a null evaluator: no level, the invalid bit.
+const NULL_EVALUATOR_OUTPUT: DrftOutput = DrftOutput {
+    level: 0,
+    faults: DRFT_FAULT_INVALID,
+    in_event: 0,
+    pending: 0,
+};
 
 fn output(o: Output) -> DrftOutput {
     DrftOutput {
@@ -436,23 +442,33 @@ impl DrftEvaluator {
 #[no_mangle]
 #[allow(unsafe_code)]
 pub extern "C" fn drft_default_config() -> DrftConfig {
+    let bridge = BridgeSpec {
+        freq_hz: 2.0,
+        damping: DEFAULT_BRIDGE_DAMPING,
+    };
+    let c = Config::deck(
+        DEFAULT_RATE_HZ,
+        DEFAULT_LSB_MPS2,
+        DEFAULT_FULL_SCALE_COUNTS,
+        bridge,
+    );
     DrftConfig {
-        rate_hz: 100.0,
-        lsb_mps2: 1e-4,
-        full_scale_counts: 392_266,
-        saturation_counts: 392_266,
+        rate_hz: c.rate_hz,
+        lsb_mps2: c.lsb_mps2,
+        full_scale_counts: c.full_scale_counts,
+        saturation_counts: c.saturation_counts,
         mode: DRFT_MODE_DECK,
         n_bridges: 1,
-        bridge_freq_hz: [2.0; DRFT_MAX_BRIDGES],
-        bridge_damping: [0.05; DRFT_MAX_BRIDGES],
-        caution_pf: 0.1,
-        stop_pf: 0.5,
-        trigger_mps2: 0.05,
-        quiet_s: 10.0,
-        stuck_s: 2.0,
-        offset_limit_mps2: 0.2,
-        offset_tau_s: 30.0,
-        fault_hold_s: 10.0,
+        bridge_freq_hz: [bridge.freq_hz; DRFT_MAX_BRIDGES],
+        bridge_damping: [bridge.damping; DRFT_MAX_BRIDGES],
+        caution_pf: c.levels.caution_pf,
+        stop_pf: c.levels.stop_pf,
+        trigger_mps2: c.detector.trigger_mps2,
+        quiet_s: c.detector.quiet_s,
+        stuck_s: c.detector.stuck_s,
+        offset_limit_mps2: c.detector.offset_limit_mps2,
+        offset_tau_s: c.detector.offset_tau_s,
+        fault_hold_s: c.detector.fault_hold_s,
     }
 }
 
@@ -682,12 +698,7 @@ pub unsafe extern "C" fn drft_push2(ev: *mut DrftEvaluator, axis1: i32, axis2: i
     // SAFETY: as in drft_push.
     match unsafe { ev.as_mut() } {
         Some(e) => e.push2(axis1, axis2),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
@@ -724,12 +735,7 @@ pub unsafe extern "C" fn drft_set_time_base(ev: *mut DrftEvaluator, utc_us: u64)
     // SAFETY: as in drft_push.
     match unsafe { ev.as_mut() } {
         Some(e) => e.set_time_base(utc_us),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
@@ -761,12 +767,7 @@ pub unsafe extern "C" fn drft_push(ev: *mut DrftEvaluator, raw: i32) -> DrftOutp
     // SAFETY: a non-null `ev` points to a live evaluator used by one caller at a time.
     match unsafe { ev.as_mut() } {
         Some(e) => e.push(raw),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
@@ -782,12 +783,7 @@ pub unsafe extern "C" fn drft_report_gap(ev: *mut DrftEvaluator, missing: u32) -
     // SAFETY: as in drft_push.
     match unsafe { ev.as_mut() } {
         Some(e) => e.report_gap(missing),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
@@ -805,12 +801,7 @@ pub unsafe extern "C" fn drft_report_clock(ev: *mut DrftEvaluator, now_us: u64) 
     // SAFETY: as in drft_push.
     match unsafe { ev.as_mut() } {
         Some(e) => e.report_clock(now_us),
-        None => DrftOutput {
-            level: 0,
-            faults: DRFT_FAULT_INVALID,
-            in_event: 0,
-            pending: 0,
-        },
+        None => NULL_EVALUATOR_OUTPUT,
     }
 }
 
