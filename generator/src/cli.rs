@@ -21,6 +21,7 @@ mod campaign;
 mod compare;
 mod deck;
 mod decode;
+mod listen;
 mod replay;
 mod vehicle_cmds;
 mod verify;
@@ -54,6 +55,9 @@ pub enum CliError {
     /// A replay through firmware_core failed.
     #[error("replay failed")]
     Replay(#[from] crate::replay::ReplayError),
+    /// The SeedLink gateway failed.
+    #[error("listen failed")]
+    Listen(#[from] crate::products::listen::ListenError),
     /// A frame stream could not be read or decoded.
     #[error("decode failed")]
     Decode(#[from] crate::decode::DecodeError),
@@ -138,6 +142,8 @@ pub enum Command {
     Replay(replay::ReplayArgs),
     /// Decodes a device's COBS/postcard frame stream into JSON lines.
     Decode(decode::DecodeArgs),
+    /// SeedLink gateway: live stations through the evaluator, messages to JSON, MQTT, CAP.
+    Listen(listen::ListenArgs),
     /// The fragility campaign: IDA over records x bridge frequencies, fragility, tables, plots.
     Campaign(campaign::CampaignArgs),
     /// Full simulations of motions outside the campaign set against the table's p_f.
@@ -172,6 +178,7 @@ impl Cli {
             Command::Suite(a) => suite::run(a),
             Command::Replay(a) => replay::run(a),
             Command::Decode(a) => decode::run(a),
+            Command::Listen(a) => listen::run(a),
             Command::Campaign(a) => campaign::run(a),
             Command::Verify(a) => verify::run(a),
             Command::Merge(a) => campaign::run_merge(a),

@@ -479,7 +479,7 @@ pub fn parse_utc(s: &str) -> Option<u64> {
 /// time base's rate) and `utc` (after a supported time base); a time base of another version
 /// is an `error` line. Returns the lines and the number of frames refused.
 pub fn stream_json(frames: &[Frame], rate_hz: Option<f64>) -> (Vec<Value>, usize) {
-    let mut base: Option<TimeBase> = None;
+    let mut lines = JsonLines::new(rate_hz);
     let mut out = Vec::with_capacity(frames.len());
     let mut refused = 0;
     for f in frames {
@@ -505,20 +505,48 @@ pub fn stream_json(frames: &[Frame], rate_hz: Option<f64>) -> (Vec<Value>, usize
             out.push(frame_json(f, None));
             continue;
         };
-        if let Some(tb) = TimeBase::of(message) {
-            base = Some(tb);
+        out.push(lines.line(message));
+    }
+    (out, refused)
+}
+
+/// The JSON objects of a message stream, one message at a time: `t_s` (from the given rate,
+/// else the latest time base's) and `utc` (after a time base), as [`stream_json`] writes them.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct JsonLines {
+    rate_hz: Option<f64>,
+    base: Option<TimeBase>,
+}
+
+impl JsonLines {
+    /// A stream whose times are in `rate_hz` (`None`: the time base's rate).
+    pub fn new(rate_hz: Option<f64>) -> JsonLines {
+        JsonLines {
+            rate_hz,
+            base: None,
         }
-        let rate = rate_hz.or(base.map(|b| b.rate_hz()));
+    }
+
+    /// The latest time base seen.
+    pub fn time_base(&self) -> Option<TimeBase> {
+        self.base
+    }
+
+    /// The object of the next message of the stream.
+    pub fn line(&mut self, message: &Message) -> Value {
+        if let Some(tb) = TimeBase::of(message) {
+            self.base = Some(tb);
+        }
+        let rate = self.rate_hz.or(self.base.map(|b| b.rate_hz()));
         let mut v = message_json(message, rate);
-        if let (Some(tb), Value::Object(m)) = (base, &mut v) {
+        if let (Some(tb), Value::Object(m)) = (self.base, &mut v) {
             m.insert(
                 "utc".into(),
                 Value::String(utc_string(tb.utc_us_of(message_sample(message)))),
             );
         }
-        out.push(v);
+        v
     }
-    (out, refused)
 }
 
 /// The receiver's liveness check of a recorded stream (module docs): `silence` and `dropped`

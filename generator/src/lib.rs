@@ -22,6 +22,8 @@ pub mod integrate;
 pub mod irregularity;
 pub mod motion;
 pub mod plots;
+/// What the evaluator delivers to its users (the SeedLink gateway).
+pub mod products;
 pub mod records;
 pub mod replay;
 pub mod report;

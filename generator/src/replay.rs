@@ -416,6 +416,24 @@ pub fn replay_counts(
     replay_stream(counts, None, record_samples, input_mps2, cfg, table)
 }
 
+/// The evaluator a device runs with `cfg`: one component (`second` = `None`) or two with the
+/// bridge's azimuth relative to axis 1, and `cfg`'s heartbeat period. The time base is left
+/// to the caller (a replay knows it up front, a gateway at the first record).
+pub fn device_evaluator(
+    cfg: &ReplayConfig,
+    table: &Table,
+    second: Option<Azimuth>,
+) -> Result<Evaluator<DEFAULT_PERIODS, 1>, ReplayError> {
+    let ecfg = cfg.evaluator_config();
+    let mut ev = match second {
+        None => Evaluator::<DEFAULT_PERIODS, 1>::new(&ecfg, table),
+        Some(az) => Evaluator::<DEFAULT_PERIODS, 1>::new_two_axis(&ecfg, table, &[az]),
+    }
+    .map_err(|reason| ReplayError::Config { reason })?;
+    ev.set_heartbeat(cfg.heartbeat_samples);
+    Ok(ev)
+}
+
 /// Streams one component (`second` = `None`, [`Evaluator::push`]) or two (the second
 /// component's counts and the channel's azimuth, [`Evaluator::push2`]) through a fresh
 /// evaluator as a device does, with the time base and heartbeats of `cfg`.
@@ -427,13 +445,7 @@ pub fn replay_stream(
     cfg: &ReplayConfig,
     table: &Table,
 ) -> Result<Replay, ReplayError> {
-    let ecfg = cfg.evaluator_config();
-    let mut ev = match second {
-        None => Evaluator::<DEFAULT_PERIODS, 1>::new(&ecfg, table),
-        Some((_, az)) => Evaluator::<DEFAULT_PERIODS, 1>::new_two_axis(&ecfg, table, &[az]),
-    }
-    .map_err(|reason| ReplayError::Config { reason })?;
-    ev.set_heartbeat(cfg.heartbeat_samples);
+    let mut ev = device_evaluator(cfg, table, second.map(|(_, az)| az))?;
     if let Some(t) = cfg.start_utc_us {
         ev.set_time_base(t);
     }

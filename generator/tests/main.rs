@@ -22,6 +22,7 @@ mod foundations_cli;
 mod foundations_records;
 mod foundations_spectra;
 mod foundations_suite;
+mod listen_gateway;
 mod mseed_records;
 mod sensitivity_cli;
 mod si_definitions;

@@ -42,40 +42,15 @@ pub struct ReplayArgs {
     /// Bridge frequency (Hz, 0.5..5): selects alpha, beta and, in ground mode, the filter.
     #[arg(long)]
     pub bridge_freq: f64,
-    /// Bridge damping ratio.
-    #[arg(long, default_value_t = 0.05)]
-    pub bridge_zeta: f64,
     /// Sensor on the deck or on the ground.
     #[arg(long, value_enum, default_value_t = SensorMode::Deck)]
     pub mode: SensorMode,
     /// Device sample rate (Hz, 50..1000); the record is resampled linearly to it.
     #[arg(long, default_value_t = 100.0)]
     pub rate: f64,
-    /// Fragility table (.drft); default: the baked tables/derailment_fragility.drft.
-    #[arg(long)]
-    pub table: Option<PathBuf>,
-    /// Sensor resolution: m/s2 per count.
-    #[arg(long, default_value_t = 1e-4)]
-    pub counts_scale: f64,
-    /// Sensor range: clip level in m/s2 (full scale = clip / counts-scale counts).
-    #[arg(long, default_value_t = 39.2266)]
-    pub clip: f64,
-    /// Caution level on p_f.
-    #[arg(long, default_value_t = 0.1)]
-    pub caution: f64,
-    /// Stop level on p_f.
-    #[arg(long, default_value_t = 0.5)]
-    pub stop: f64,
-    /// Event trigger (m/s2).
-    #[arg(long, default_value_t = 0.05)]
-    pub trigger: f64,
-    /// Quiet time that ends an event (s).
-    #[arg(long, default_value_t = 10.0)]
-    pub quiet: f64,
-    /// Unchanged-value time that flags a stuck sensor, also the window of the frozen-ADC
-    /// check (s, > 0 and at least 16 samples).
-    #[arg(long, default_value_t = 2.0)]
-    pub stuck: f64,
+    /// Bridge damping, table, sensor, alarm levels, event detection, heartbeat.
+    #[command(flatten)]
+    pub device: DeviceArgs,
     /// Quiet tail (noise of -1, 0, +1 counts) appended after the record (s); default quiet + 1 s.
     #[arg(long)]
     pub tail: Option<f64>,
@@ -111,9 +86,116 @@ pub struct ReplayArgs {
     /// since the Unix epoch; the frames then carry a time base.
     #[arg(long)]
     pub start_utc: Option<String>,
+}
+
+/// The device settings `replay` and `listen` share: the bridges' damping, the table, the
+/// sensor, the alarm levels, the event detection and the heartbeat.
+#[derive(Debug, Args)]
+pub struct DeviceArgs {
+    /// Bridge damping ratio.
+    #[arg(long, default_value_t = 0.05)]
+    pub bridge_zeta: f64,
+    /// Fragility table (.drft); default: the baked tables/derailment_fragility.drft.
+    #[arg(long)]
+    pub table: Option<PathBuf>,
+    /// Sensor resolution: m/s2 per count.
+    #[arg(long, default_value_t = 1e-4)]
+    pub counts_scale: f64,
+    /// Sensor range: clip level in m/s2 (full scale = clip / counts-scale counts).
+    #[arg(long, default_value_t = 39.2266)]
+    pub clip: f64,
+    /// Caution level on p_f.
+    #[arg(long, default_value_t = 0.1)]
+    pub caution: f64,
+    /// Stop level on p_f.
+    #[arg(long, default_value_t = 0.5)]
+    pub stop: f64,
+    /// Event trigger (m/s2).
+    #[arg(long, default_value_t = 0.05)]
+    pub trigger: f64,
+    /// Quiet time that ends an event (s).
+    #[arg(long, default_value_t = 10.0)]
+    pub quiet: f64,
+    /// Unchanged-value time that flags a stuck sensor, also the window of the frozen-ADC
+    /// check (s, > 0 and at least 16 samples).
+    #[arg(long, default_value_t = 2.0)]
+    pub stuck: f64,
     /// Heartbeat period, s (at least one sample): a heartbeat round every that many samples.
     #[arg(long)]
     pub heartbeat_s: Option<f64>,
+}
+
+impl DeviceArgs {
+    /// The validated device configuration of a bridge at `freq_hz` (Hz, its option named
+    /// `freq_option`) sampled at `rate_hz` (`--rate`): no time base, the quiet tail quiet + 1 s.
+    pub fn config(
+        &self,
+        mode: Mode,
+        freq_option: &'static str,
+        freq_hz: f64,
+        rate_hz: f64,
+    ) -> Result<ReplayConfig, CliError> {
+        let freq = config::bridge_freq(freq_option, freq_hz)?;
+        let zeta = config::damping("--bridge-zeta", self.bridge_zeta)?;
+        // every bound is checked here, before a record is read and a signal built: the rate
+        // and the tail size the signal
+        let rate = config::in_range(
+            "--rate",
+            rate_hz,
+            replay::MIN_RATE_HZ,
+            replay::MAX_RATE_HZ,
+            "Hz",
+        )?;
+        let quiet = config::positive("--quiet", self.quiet)?;
+        let quiet = config::in_range("--quiet", quiet, 0.0, replay::MAX_TIME_S, "s")?;
+        let stuck = config::in_range("--stuck", self.stuck, 0.0, replay::MAX_TIME_S, "s")?;
+        let trigger = config::positive("--trigger", self.trigger)?;
+        let trigger = config::in_range("--trigger", trigger, 0.0, config::MAX_PGA_MPS2, "m/s2")?;
+        let caution = config::in_range("--caution", self.caution, 0.0, 1.0, "")?;
+        let stop = config::in_range("--stop", self.stop, 0.0, 1.0, "")?;
+        let mut cfg = ReplayConfig {
+            rate_hz: rate,
+            mode,
+            bridge: BridgeSpec {
+                freq_hz: freq,
+                damping: zeta,
+            },
+            sensor: Sensor::new(self.counts_scale, self.clip)?,
+            levels: Levels {
+                caution_pf: caution,
+                stop_pf: stop,
+            },
+            detector: DetectorConfig {
+                trigger_mps2: trigger,
+                quiet_s: quiet,
+                stuck_s: stuck,
+                offset_limit_mps2: 0.2,
+                offset_tau_s: 30.0,
+                fault_hold_s: quiet,
+            },
+            tail_s: quiet + 1.0,
+            start_utc_us: None,
+            heartbeat_samples: 0,
+        };
+        if let Some(h) = self.heartbeat_s {
+            let h = config::in_range("--heartbeat-s", h, 1.0 / rate, MAX_HEARTBEAT_S, "s")?;
+            cfg.heartbeat_samples = ((h * rate).round() as u32).max(1);
+        }
+        Ok(cfg)
+    }
+}
+
+/// A bridge's transverse azimuth as `option` gives it: degrees in -360..=360 (`Some`), or
+/// `unknown` (`None`).
+pub fn parse_azimuth(option: &'static str, v: &str) -> Result<Option<f64>, CliError> {
+    if v == "unknown" {
+        return Ok(None);
+    }
+    v.parse()
+        .ok()
+        .filter(|d: &f64| d.is_finite() && d.abs() <= 360.0)
+        .map(Some)
+        .ok_or_else(|| argument(option, v, "degrees in -360..=360, or `unknown`"))
 }
 
 /// Longest heartbeat period accepted, s (one hour).
@@ -206,57 +288,16 @@ pub fn manifest_pair(record: &Path) -> Result<PathBuf, replay::ReplayError> {
 pub fn run(a: ReplayArgs) -> Result<(), CliError> {
     let source = a.input.source()?;
     let pga = a.input.pga()?;
-    let freq = config::bridge_freq("--bridge-freq", a.bridge_freq)?;
-    let zeta = config::damping("--bridge-zeta", a.bridge_zeta)?;
-    // every bound is checked here, before the record is read and the signal built: the rate
-    // and the tail size the signal
-    let rate = config::in_range(
-        "--rate",
-        a.rate,
-        replay::MIN_RATE_HZ,
-        replay::MAX_RATE_HZ,
-        "Hz",
-    )?;
-    let quiet = config::positive("--quiet", a.quiet)?;
-    let quiet = config::in_range("--quiet", quiet, 0.0, replay::MAX_TIME_S, "s")?;
-    let stuck = config::in_range("--stuck", a.stuck, 0.0, replay::MAX_TIME_S, "s")?;
-    let tail = match a.tail {
-        Some(t) => config::in_range("--tail", t, 0.0, replay::MAX_TIME_S, "s")?,
-        None => quiet + 1.0,
-    };
-    let trigger = config::positive("--trigger", a.trigger)?;
-    let trigger = config::in_range("--trigger", trigger, 0.0, config::MAX_PGA_MPS2, "m/s2")?;
-    let caution = config::in_range("--caution", a.caution, 0.0, 1.0, "")?;
-    let stop = config::in_range("--stop", a.stop, 0.0, 1.0, "")?;
     let mode = match a.mode {
         SensorMode::Deck => Mode::Deck,
         SensorMode::Ground => Mode::Ground,
     };
-    let cfg = ReplayConfig {
-        rate_hz: rate,
-        mode,
-        bridge: BridgeSpec {
-            freq_hz: freq,
-            damping: zeta,
-        },
-        sensor: Sensor::new(a.counts_scale, a.clip)?,
-        levels: Levels {
-            caution_pf: caution,
-            stop_pf: stop,
-        },
-        detector: DetectorConfig {
-            trigger_mps2: trigger,
-            quiet_s: quiet,
-            stuck_s: stuck,
-            offset_limit_mps2: 0.2,
-            offset_tau_s: 30.0,
-            fault_hold_s: quiet,
-        },
-        tail_s: tail,
-        start_utc_us: None,
-        heartbeat_samples: 0,
-    };
-    let mut cfg = cfg;
+    let rate = a.rate;
+    let freq = a.bridge_freq;
+    let mut cfg = a.device.config(mode, "--bridge-freq", freq, rate)?;
+    if let Some(t) = a.tail {
+        cfg.tail_s = config::in_range("--tail", t, 0.0, replay::MAX_TIME_S, "s")?;
+    }
     if let Some(u) = &a.start_utc {
         cfg.start_utc_us = Some(decode::parse_utc(u).ok_or_else(|| {
             argument(
@@ -266,22 +307,10 @@ pub fn run(a: ReplayArgs) -> Result<(), CliError> {
             )
         })?);
     }
-    if let Some(h) = a.heartbeat_s {
-        let h = config::in_range("--heartbeat-s", h, 1.0 / rate, MAX_HEARTBEAT_S, "s")?;
-        cfg.heartbeat_samples = ((h * rate).round() as u32).max(1);
-    }
     // the bridge azimuth and the second component, checked before anything is read
     let azimuth = match a.azimuth.as_deref() {
         None => None,
-        Some("unknown") => Some(None),
-        Some(v) => {
-            let d: f64 = v
-                .parse()
-                .ok()
-                .filter(|d: &f64| d.is_finite() && d.abs() <= 360.0)
-                .ok_or_else(|| argument("--azimuth", v, "degrees in -360..=360, or `unknown`"))?;
-            Some(Some(d))
-        }
+        Some(v) => Some(parse_azimuth("--azimuth", v)?),
     };
     if mode == Mode::Deck && azimuth == Some(None) {
         return Err(replay::ReplayError::DeckNeedsAzimuth.into());
@@ -340,7 +369,7 @@ pub fn run(a: ReplayArgs) -> Result<(), CliError> {
             Some((src2, az))
         }
     };
-    let (table, table_path) = replay::load_table(a.table.as_deref())?;
+    let (table, table_path) = replay::load_table(a.device.table.as_deref())?;
     replay::check_config(&cfg, &table)?;
     let (rec, factor) = load_scaled(&source, pga)?;
     let r = match second {
@@ -468,8 +497,8 @@ mod tests {
             Command::Replay(a) => {
                 assert_eq!(a.mode, SensorMode::Ground);
                 assert_eq!(a.rate, 200.0);
-                assert_eq!(a.counts_scale, 0.01);
-                assert_eq!(a.clip, 3.0);
+                assert_eq!(a.device.counts_scale, 0.01);
+                assert_eq!(a.device.clip, 3.0);
             }
             other => panic!("{other:?}"),
         }
@@ -501,7 +530,7 @@ mod tests {
                 assert_eq!(a.azimuth.as_deref(), Some("-30"));
                 assert_eq!(a.component_azimuths.as_deref(), Some("-90,0"));
                 assert_eq!(a.second_component.as_deref(), Some("pair"));
-                assert_eq!(a.heartbeat_s, Some(0.5));
+                assert_eq!(a.device.heartbeat_s, Some(0.5));
             }
             other => panic!("{other:?}"),
         }

@@ -328,6 +328,108 @@ pub fn parse(path: &Path, bytes: &[u8], opts: &MseedOptions) -> Result<Vec<Recor
     Ok(out)
 }
 
+/// One record of integer counts, as a SeedLink packet carries it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CountsRecord {
+    /// `NET.STA.LOC.CHA`.
+    pub id: String,
+    /// UTC of the first sample, ns since 1970-01-01.
+    pub start_ns: i128,
+    /// Sample rate, Hz.
+    pub rate_hz: f64,
+    /// The samples, counts.
+    pub counts: Vec<i32>,
+}
+
+/// Decodes the one record `bytes` hold with the checks of a file's records (module docs);
+/// integer encodings only (a digitiser's counts). `Ok(None)`: a record without samples (log,
+/// timing or detection).
+pub fn counts_record(bytes: &[u8]) -> Result<Option<CountsRecord>, String> {
+    let f = frame(bytes)?;
+    let Some(n) = f.samples else {
+        return Ok(None);
+    };
+    let rec = miniseed_rs::decode(&bytes[..f.len]).map_err(|e| e.to_string())?;
+    if !matches!(rec.samples, Samples::Int(_)) {
+        return Err(format!(
+            "{} samples: a stream of counts is integer (int16, int32, Steim1, Steim2)",
+            encoding_name(&rec)
+        ));
+    }
+    let p = piece(&rec, &bytes[..f.len], f.data_start, n, 0)?;
+    Ok(Some(CountsRecord {
+        id: format!(
+            "{}.{}.{}.{}",
+            rec.network, rec.station, rec.location, rec.channel
+        ),
+        start_ns: p.start_ns,
+        rate_hz: p.rate,
+        // integers decoded into f64, exact
+        counts: p.values.iter().map(|&v| v as i32).collect(),
+    }))
+}
+
+/// UTC `ns` since the epoch as a miniSEED time (year and day of the year).
+pub fn nano_time(ns: i128) -> miniseed_rs::NanoTime {
+    let secs = ns.div_euclid(1_000_000_000);
+    let days = secs.div_euclid(86_400) as i64;
+    let sod = secs.rem_euclid(86_400) as i64;
+    let (y, _, _) = civil_from_days(days);
+    miniseed_rs::NanoTime {
+        year: y as u16,
+        day: (days - days_from_civil(y, 1, 1) + 1) as u16,
+        hour: (sod / 3600) as u8,
+        minute: (sod / 60 % 60) as u8,
+        second: (sod % 60) as u8,
+        nanosecond: ns.rem_euclid(1_000_000_000) as u32,
+    }
+}
+
+/// The counts of channel `NET.STA.LOC.CHA` from `start_ns` (UTC, ns since the epoch; a v2
+/// header keeps 100 µs) at `rate_hz` as 512-byte miniSEED 2 Steim2 records, each holding as
+/// many samples as fit, as a station's digitiser sends them.
+pub fn write_counts(
+    id: &str,
+    start_ns: i128,
+    rate_hz: f64,
+    counts: &[i32],
+) -> Result<Vec<Vec<u8>>, String> {
+    let parts: Vec<&str> = id.split('.').collect();
+    let [net, sta, loc, cha] = parts[..] else {
+        return Err(format!("{id}: expected NET.STA.LOC.CHA"));
+    };
+    let make = |i: usize, n: usize| {
+        let t = start_ns + (i as f64 * 1e9 / rate_hz).round() as i128;
+        let rec = MseedRecord::new()
+            .with_nslc(net, sta, loc, cha)
+            .with_start_time(nano_time(t))
+            .with_sample_rate(rate_hz)
+            .with_encoding(miniseed_rs::EncodingFormat::Steim2)
+            .with_samples(Samples::Int(counts[i..i + n].to_vec()));
+        miniseed_rs::encode(&rec).ok()
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < counts.len() {
+        // the most samples that fit (448 payload bytes, at most 7 samples a 32-bit word)
+        let (mut lo, mut hi) = (1, (counts.len() - i).min(800));
+        let mut best = make(i, 1).ok_or_else(|| format!("{id}: sample {i} does not encode"))?;
+        while lo < hi {
+            let mid = (lo + hi).div_ceil(2);
+            match make(i, mid) {
+                Some(b) => {
+                    lo = mid;
+                    best = b;
+                }
+                None => hi = mid - 1,
+            }
+        }
+        out.push(best);
+        i += lo;
+    }
+    Ok(out)
+}
+
 /// Framing of one record: its length, where its payload starts, and its sample count
 /// (`None`: a record without samples, skipped).
 struct Frame {
