@@ -309,3 +309,109 @@ fn an_unreachable_server_is_retried_with_a_growing_backoff() {
     );
     assert!(err.contains("0 packets"), "{err}");
 }
+
+#[test]
+fn messages_an_unreachable_broker_never_acknowledges_are_counted_and_exit_1() {
+    let d = tmp("nobroker");
+    let server = Server::start("127.0.0.1:0", &d.join("journal"));
+    server.push(&station_records(
+        "BR01",
+        &noise(400, 0),
+        &noise(400, 99),
+        100.0,
+    ));
+    let closed = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let out = d.join("out.jsonl");
+    let child = listen(
+        &[
+            "--server",
+            &server.addr,
+            "--stream",
+            "XX.BR01.00.HN1,HN2@0,90",
+            "--bridge",
+            "b1:2.9:30",
+            "--rate",
+            "100",
+            "--heartbeat-s",
+            "1",
+            "--mqtt",
+            &format!("127.0.0.1:{closed}"),
+        ],
+        &out,
+    );
+    // 400 samples: time bases and heartbeats at samples 99, 199, 299, 399
+    wait_lines(&out, 9);
+    let (ok, err) = stop(child);
+    server.stop();
+    assert!(!ok, "{err}");
+    let n = lines(&out);
+    assert!(
+        err.contains(&format!("MQTT {n} queued, 0 acknowledged")),
+        "{n} lines: {err}"
+    );
+    assert!(
+        err.contains(&format!("{n} messages were not published")),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_stream_and_bridge_specifications_are_refused_with_the_option() {
+    let base = [
+        "listen",
+        "--server",
+        "127.0.0.1:18000",
+        "--rate",
+        "100",
+        "--out",
+        "/dev/null",
+    ];
+    for (extra, needle) in [
+        (
+            vec!["--stream", "XX.BR01.00.HN1,HN2", "--bridge", "b1:2.9:30"],
+            "not in their names",
+        ),
+        (
+            vec!["--stream", "XX.BR01.00.HNN,HNE", "--bridge", "b1:2.9"],
+            "need the bridge's azimuth",
+        ),
+        (
+            vec!["--stream", "XX.BR01.00.HNE", "--bridge", "b1:2.9:30"],
+            "an azimuth needs streams of two channels",
+        ),
+        (
+            vec!["--stream", "XX.BR*.00.HNE", "--bridge", "b1:2.9"],
+            "no wildcards",
+        ),
+        (
+            vec!["--stream", "XX.BR01.00.HNE", "--bridge", "b/1:2.9"],
+            "--bridge = 'b/1:2.9'",
+        ),
+        (
+            vec!["--stream", "XX.BR01.00.HNE", "--bridge", "b1:9"],
+            "--bridge = 'b1:9': evaluator configuration refused by firmware_core: bridge frequency",
+        ),
+        (
+            vec![
+                "--stream",
+                "XX.BR01.00.HNN,HNE",
+                "--bridge",
+                "b1:2.9:unknown",
+                "--mode",
+                "deck",
+            ],
+            "deck mode",
+        ),
+    ] {
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend(&extra);
+        let (ok, _, err) = common::generator(&args);
+        assert!(!ok, "{extra:?} accepted");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

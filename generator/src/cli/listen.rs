@@ -177,7 +177,7 @@ pub fn config(a: &ListenArgs) -> Result<ListenConfig, CliError> {
             }
         }
         let cfg = a.device.config(mode, "--bridge", r.freq_hz, a.rate)?;
-        replay::check_config(&cfg, &table)?;
+        replay::check_config(&cfg, &table).map_err(|e| spec_err("--bridge", b, e.to_string()))?;
         bridges.push((r, cfg));
     }
     let max_skew_s = config::in_range("--max-skew-s", a.max_skew_s, 0.0, 600.0, "s")?;
