@@ -92,6 +92,10 @@ pub struct ListenArgs {
     /// Longest wait between connection attempts (s); the first is 0.5 s, doubling.
     #[arg(long, default_value_t = 30.0)]
     pub retry_max_s: f64,
+    /// Do not check the streams against the server's INFO STREAMS list (for a server that
+    /// restricts INFO; an unknown stream is then only silence, which receivers read as a fault).
+    #[arg(long)]
+    pub no_stream_check: bool,
     /// Stop after this long (s); default: at SIGINT or SIGTERM.
     #[arg(long)]
     pub run_for_s: Option<f64>,
@@ -249,6 +253,7 @@ pub fn config(a: &ListenArgs) -> Result<ListenConfig, CliError> {
             cap,
         },
         run_for: run_for.map(Duration::from_secs_f64),
+        check_streams: !a.no_stream_check,
     })
 }
 

@@ -273,6 +273,9 @@ pub struct ListenConfig {
     pub sinks: SinkConfig,
     /// Stop after this long (tests and benchmarks); `None`: until SIGINT or SIGTERM.
     pub run_for: Option<Duration>,
+    /// Check the configured streams against the server's `INFO STREAMS` list at the first
+    /// connection (off for a server that does not answer INFO).
+    pub check_streams: bool,
 }
 
 /// Counters at exit.

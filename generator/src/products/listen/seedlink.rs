@@ -182,7 +182,7 @@ pub(super) async fn serve(
     let mut out = Vec::new();
     let result = 'outer: loop {
         let opened = tokio::select! {
-            r = open(&cfg, &streams, &resume, connections == 0) => r,
+            r = open(&cfg, &streams, &resume, cfg.check_streams && connections == 0) => r,
             _ = &mut stop => break 'outer Ok(()),
         };
         let mut client = match opened {
