@@ -25,6 +25,7 @@ pub mod config;
 mod deck;
 mod decode;
 pub mod ims;
+mod listen;
 mod replay;
 mod replot;
 pub mod spectrum;
@@ -73,6 +74,9 @@ pub enum CliError {
     /// A sensitivity comparison failed.
     #[error("comparison failed")]
     Compare(#[from] crate::products::sensitivity::SensitivityError),
+    /// The SeedLink gateway failed.
+    #[error("listen failed")]
+    Listen(#[from] crate::products::listen::ListenError),
     /// A campaign folder could not be replotted.
     #[error("replot failed")]
     Replot(#[from] crate::products::replot::ReplotError),
@@ -148,6 +152,8 @@ pub enum Command {
     Replay(replay::ReplayArgs),
     /// Decodes a device's COBS/postcard frame stream into JSON lines.
     Decode(decode::DecodeArgs),
+    /// SeedLink gateway: live stations through the evaluator, messages to JSON, MQTT, CAP.
+    Listen(listen::ListenArgs),
     /// The fragility campaign: IDA over records x bridge frequencies, fragility, tables, plots.
     Campaign(campaign::CampaignArgs),
     /// Full simulations of motions outside the campaign set against the table's p_f.
@@ -184,6 +190,7 @@ impl Cli {
             Command::Suite(a) => suite::run(a),
             Command::Replay(a) => replay::run(a),
             Command::Decode(a) => decode::run(a),
+            Command::Listen(a) => listen::run(a),
             Command::Campaign(a) => campaign::run(a),
             Command::Verify(a) => verify::run(a),
             Command::Merge(a) => campaign::run_merge(a),

@@ -4,6 +4,7 @@
 
 pub mod assess;
 pub mod decode;
+pub mod listen;
 pub mod replay;
 pub mod replot;
 pub mod sensitivity;
