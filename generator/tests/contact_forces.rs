@@ -1,19 +1,26 @@
 //! Forces: creep power, zero creepage, the friction limit, the geometric normal penetration on the
 //! flange and two-point (tread + flange) contact.
 use generator::contact::creep::creep_forces;
-use generator::contact::profile::WheelProfile;
-use generator::contact::{ContactConfig, NonlinearContact};
+use generator::contact::{ContactConfig, NonlinearContact, TwoPatch, Wheel};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelsetState};
 
 fn model() -> NonlinearContact {
     NonlinearContact::new(&ContactConfig::default()).expect("default contact model")
 }
 
-/// The contact model with the wheel fitted to the digitised LMA profile.
+/// The contact model with the wheel fitted to the digitised LMA profile and its settings.
 fn fitted_model() -> NonlinearContact {
+    NonlinearContact::new(&ContactConfig::with_wheel(Wheel::LmaFitted))
+        .expect("fitted-wheel contact model")
+}
+
+/// The fitted wheel with the cone-band wheel's settings: each patch its own overlap, one
+/// refinement step.
+fn fitted_independent() -> NonlinearContact {
     NonlinearContact::new(&ContactConfig {
-        wheel: WheelProfile::lma_fitted(),
-        ..ContactConfig::default()
+        two_patch: TwoPatch::Independent,
+        refine_steps: 1,
+        ..ContactConfig::with_wheel(Wheel::LmaFitted)
     })
     .expect("fitted-wheel contact model")
 }
@@ -392,21 +399,37 @@ fn forces_stay_continuous_through_contact_jumps() {
     );
     assert!(two > 0);
     assert!(worst < 0.05, "force jump {worst} at y {y}");
-    // The fitted LMA wheel runs on its cone and first hollow arc without a jump to 6.5 mm;
-    // beyond, its R89.8 hollow against the rail's R80 shoulder and its root give shallow double
-    // minima where this sweep steps (reported: a continuity the model does not have there).
-    let (worst, y, two) = largest_force_step(&fitted_model(), 0.0065);
+    // The fitted LMA wheel: from about 7 mm its R89.8 hollow nearly conforms to the rail's R80
+    // shoulder, the overlap is up to 24 mm wide and flat to a few micrometres, and it splits into
+    // two minima on micrometre features (among them the analytic head's 6.9 um height step where
+    // its R300 and R80 arcs meet). With the common overlap shared (its settings) the force is
+    // continuous to 10 mm by the direct search (2.9 % measured) and through the running band
+    // with the tables (to 8.5 mm, 2.9 %); on the flange root at 9.55 mm the tables step by 10 %
+    // (their refined point lies elsewhere in the conforming root than the direct search's, at a
+    // contact angle 1.7 deg steeper). With each patch its own overlap the direct search steps by
+    // 54 % at 7.66 mm.
+    let fitted = fitted_model();
+    for (m, y_to, name) in [
+        (fitted.without_tables(), 0.010, "direct search"),
+        (fitted.clone(), 0.0085, "tables"),
+    ] {
+        let (worst, y, two) = largest_force_step(&m, y_to);
+        eprintln!(
+            "fitted, {name}: largest relative force step over 1 um to {:.1} mm: {worst:.3} at \
+             y = {:.3} mm; {two} poses in two-point contact",
+            y_to * 1e3,
+            y * 1e3
+        );
+        assert!(two > 0);
+        assert!(worst < 0.05, "{name}: force jump {worst} at y {y}");
+    }
+    let (worst, y, _) = largest_force_step(&fitted_independent().without_tables(), 0.010);
     eprintln!(
-        "fitted: largest relative force step over 1 um to 6.5 mm: {worst:.3} at y = {:.3} mm; \
-         {two} poses in two-point contact",
+        "fitted, each patch its own overlap: largest relative force step to 10 mm: {worst:.3} at \
+         y = {:.3} mm",
         y * 1e3
     );
-    assert!(worst < 0.05, "force jump {worst} at y {y}");
-    let (worst, y, _) = largest_force_step(&fitted_model(), 0.010);
-    eprintln!(
-        "fitted: largest relative force step over 1 um to 10 mm: {worst:.3} at y = {:.3} mm",
-        y * 1e3
-    );
+    assert!(worst > 0.3, "{worst} at {y}");
 }
 
 /// A wheel in steady flange contact sliding across its rail with the friction saturated: the

@@ -1,5 +1,5 @@
 //! Contact tables against the direct trace-line search over the whole range, flange included.
-use generator::contact::{ContactConfig, NonlinearContact};
+use generator::contact::{ContactConfig, NonlinearContact, Wheel};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelsetState};
 
 struct Stats {
@@ -115,6 +115,30 @@ fn tables_agree_with_the_direct_search_over_the_whole_range() {
         "tables vs direct over {} evaluations: max |gap| diff {:.3} um (gap < 0.1 mm), {:.3} um \
          (farther), max force diff {:.4} of max(|F|, 68.7 kN), max contact angle diff {:.3} deg\n\
          worst: {}",
+        st.n,
+        st.gap * 1e6,
+        st.gap_far * 1e6,
+        st.force,
+        st.angle.to_degrees(),
+        st.worst
+    );
+    assert!(st.gap < 3e-6, "gap {}", st.gap);
+    assert!(st.gap_far < 5e-5, "gap (far) {}", st.gap_far);
+    assert!(st.force < 0.05, "force {}", st.force);
+}
+
+/// The same comparison for the wheel fitted to the digitised LMA profile with its settings
+/// (shared common overlap, refined steep patches): the same bounds as the cone-band wheel's.
+#[test]
+fn fitted_wheel_tables_agree_with_the_direct_search() {
+    let tab = NonlinearContact::new(&ContactConfig::with_wheel(Wheel::LmaFitted)).expect("tables");
+    let dir = tab.without_tables();
+    let states = loaded_states(&dir);
+    let st = compare(&tab, &dir, &states);
+    eprintln!(
+        "fitted wheel, tables vs direct over {} evaluations: max |gap| diff {:.3} um (gap < 0.1 \
+         mm), {:.3} um (farther), max force diff {:.4} of max(|F|, 68.7 kN), max contact angle \
+         diff {:.3} deg\nworst: {}",
         st.n,
         st.gap * 1e6,
         st.gap_far * 1e6,

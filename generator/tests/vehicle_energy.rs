@@ -1,5 +1,5 @@
 //! Energy: with dampers and creep removed, the total mechanical energy stays constant.
-use generator::contact::{ContactConfig, NonlinearContact};
+use generator::contact::{ContactConfig, NonlinearContact, TwoPatch, Wheel};
 use generator::integrate::Zhai;
 use generator::track::TrackParams;
 use generator::vehicle::model::{dof, N_DOF};
@@ -52,6 +52,36 @@ fn energy_is_conserved_with_the_nonlinear_contact_without_creep() {
         n.0,
         n.1
     );
+}
+
+/// The wheel fitted to the digitised LMA profile with its settings (the common overlap of two
+/// patches shared, `TwoPatch::SharedOverlap`), creep removed, tables on, under the full
+/// disturbance of the simplified-contact test: the wheelsets shift by more than 7.5 mm, into the
+/// band where its R89.8 hollow nearly conforms to the rail's R80 shoulder (from about 7 mm), and
+/// the energy stays within 0.1 % (0.033 J of 144 J measured; the cone-band wheel 0.28 J at
+/// 7.8 mm). With each patch its own overlap (`TwoPatch::Independent`) the same wheel drifts by
+/// 44 J of 108 J (a 10 mm disturbance of the body).
+#[test]
+fn energy_is_conserved_with_the_fitted_wheel_in_its_conforming_band() {
+    let c = NonlinearContact::new(&ContactConfig {
+        mu: 0.0,
+        ..ContactConfig::with_wheel(Wheel::LmaFitted)
+    })
+    .unwrap();
+    assert_eq!(
+        ContactConfig::with_wheel(Wheel::LmaFitted).two_patch,
+        TwoPatch::SharedOverlap
+    );
+    let (e, scale, shift) = energy_error_with(&c, DISTURBANCE);
+    eprintln!(
+        "fitted wheel, mu = 0: {e:.3e} J of {scale:.3e} J; largest wheelset shift {:.2} mm",
+        shift * 1e3
+    );
+    assert!(
+        shift > 7.5e-3,
+        "shift {shift} m: the conforming band is not reached"
+    );
+    assert!(e < 1e-3 * scale, "fitted wheel: {e} J of {scale} J");
 }
 
 /// The nonlinear contact (mu = 0) with each patch's normal force rescaled, to find what makes

@@ -11,7 +11,7 @@ use crate::vehicle::sweep::{
     hunting_critical_speed, roll_stiffness_includes_weight, sway_roll_modes,
     sway_roll_response_peak, sweep, SweepConfig, SweepPoint,
 };
-use crate::vehicle::{default_contact, Mechanism, Outcome, Prepared, SimConfig, Vehicle};
+use crate::vehicle::{contact_with_wheel, Mechanism, Outcome, Prepared, SimConfig, Vehicle};
 use clap::Args;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -38,8 +38,9 @@ fn vehicle(name: &str) -> Result<Vehicle, CliError> {
     v.map_err(|e| CliError::Run(crate::runner::RunError::Vehicle(e)))
 }
 
-fn contact() -> Result<crate::contact::NonlinearContact, CliError> {
-    default_contact().map_err(|e| CliError::Run(crate::runner::RunError::Contact(e.to_string())))
+fn contact(w: crate::contact::Wheel) -> Result<crate::contact::NonlinearContact, CliError> {
+    contact_with_wheel(w)
+        .map_err(|e| CliError::Run(crate::runner::RunError::Contact(e.to_string())))
 }
 
 /// A train speed flag (km/h) checked: positive, at most the campaign's bound.
@@ -66,6 +67,10 @@ pub struct SimulateArgs {
     /// Vehicle parameter set or JSON file.
     #[arg(long, default_value = "crh380a")]
     pub vehicle: String,
+    /// Wheel profile: `lma-cone` (1:40 cone up to the nominal circle) or `lma-fitted` (fitted
+    /// to the digitised LMA wheel)
+    #[arg(long, default_value = crate::contact::DEFAULT_WHEEL.name())]
+    pub wheel: crate::contact::Wheel,
     /// Track irregularity from the German low-disturbance spectra.
     #[arg(long)]
     pub irregularity: bool,
@@ -104,7 +109,7 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
         }
     };
     let v = vehicle(&a.vehicle)?;
-    let c = contact()?;
+    let c = contact(a.wheel)?;
     let speed = a.speed / 3.6;
     let prepared = Prepared::new(&v, &track, &c, speed).map_err(vehicle_err)?;
     let irr = a.irregularity.then(|| {
@@ -343,6 +348,10 @@ pub struct SweepArgs {
     /// Vehicle parameter set or JSON file.
     #[arg(long, default_value = "crh380a")]
     pub vehicle: String,
+    /// Wheel profile: `lma-cone` (1:40 cone up to the nominal circle) or `lma-fitted` (fitted
+    /// to the digitised LMA wheel)
+    #[arg(long, default_value = crate::contact::DEFAULT_WHEEL.name())]
+    pub wheel: crate::contact::Wheel,
     /// Lateral rail acceleration amplitude (m/s²); at 1 m/s² the default car's stoppers engage
     /// near its rocking frequency without derailing it.
     #[arg(long, default_value_t = 1.0)]
@@ -380,7 +389,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
         ));
     }
     let v = vehicle(&a.vehicle)?;
-    let c = contact()?;
+    let c = contact(a.wheel)?;
     let p = Prepared::new(&v, &TrackParams::default(), &c, a.speed / 3.6).map_err(vehicle_err)?;
     let cfg = SweepConfig {
         acc_amplitude: a.amplitude,
@@ -480,6 +489,10 @@ pub struct ModesArgs {
     /// Vehicle parameter set or JSON file.
     #[arg(long, default_value = "crh380a")]
     pub vehicle: String,
+    /// Wheel profile: `lma-cone` (1:40 cone up to the nominal circle) or `lma-fitted` (fitted
+    /// to the digitised LMA wheel)
+    #[arg(long, default_value = crate::contact::DEFAULT_WHEEL.name())]
+    pub wheel: crate::contact::Wheel,
     /// Train speed (km/h) for the linearisation.
     #[arg(long, default_value_t = 300.0)]
     pub speed: f64,
@@ -503,7 +516,7 @@ pub fn run_modes(a: ModesArgs) -> Result<(), CliError> {
     if a.stopper == "closed" {
         v = v.with_stopper_closed();
     }
-    let c = contact()?;
+    let c = contact(a.wheel)?;
     let p = Prepared::new(&v, &TrackParams::default(), &c, a.speed / 3.6).map_err(vehicle_err)?;
     let sys = track_matrices(&p);
     let ms = modes(&sys);
@@ -552,6 +565,10 @@ pub struct HuntingArgs {
     /// Vehicle parameter set or JSON file.
     #[arg(long, default_value = "crh380a")]
     pub vehicle: String,
+    /// Wheel profile: `lma-cone` (1:40 cone up to the nominal circle) or `lma-fitted` (fitted
+    /// to the digitised LMA wheel)
+    #[arg(long, default_value = crate::contact::DEFAULT_WHEEL.name())]
+    pub wheel: crate::contact::Wheel,
     /// Speeds tried (km/h): start:stop:step.
     #[arg(long, default_value = "200:600:50")]
     pub speeds: String,
@@ -573,7 +590,7 @@ pub fn run_hunting(a: HuntingArgs) -> Result<(), CliError> {
     crate::config::in_range("--disturbance", a.disturbance, 0.0, 0.1, "m")?;
     crate::config::duration_s("--duration", a.duration)?;
     let v = vehicle(&a.vehicle)?;
-    let c = contact()?;
+    let c = contact(a.wheel)?;
     let ms: Vec<f64> = speeds.iter().map(|s| s / 3.6).collect();
     let r = hunting_critical_speed(&v, &c, &ms, a.disturbance, a.duration).map_err(vehicle_err)?;
     for run in &r.runs {

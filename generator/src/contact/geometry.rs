@@ -61,6 +61,8 @@ pub struct RawContact {
     pub b_sum: f64,
     /// Wheel coordinate of the highest gap between the two patches (m; 0 with one patch).
     pub s_barrier: f64,
+    /// That highest gap, relative to `Q_z` like `gap` (m; 0 with one patch).
+    pub g_barrier: f64,
     /// True if this is a genuine minimum of the gap (a patch candidate).
     pub valid: bool,
 }
@@ -226,6 +228,8 @@ impl Geometry {
         let mut first = first;
         first.s_barrier = s_top;
         second.s_barrier = s_top;
+        first.g_barrier = g[ktop];
+        second.g_barrier = g[ktop];
         if k2 < k1 {
             [second, first]
         } else {
@@ -280,6 +284,7 @@ impl Geometry {
             x_arm: radius * (-dh) - s,
             radius_slope: -dh,
             s_barrier: 0.0,
+            g_barrier: 0.0,
             a_sum: 0.5 / (radius * norm_w),
             b_sum: 0.5 * (-d2h / (norm_w * norm_w * norm_w) - d2z / (norm_r * norm_r * norm_r)),
             valid: valid && gap.is_finite(),

@@ -55,9 +55,11 @@
 //! root-to-face jump. The normal force is conservative to 1e-4 (work around a closed loop on the
 //! flange over the sum of |work|); exactly conservative it is not, because the contact angle,
 //! `G(R)` and the table candidates vary with the pose. The wheel fitted to the digitised LMA
-//! profile ([`profile::WheelProfile::lma_fitted`]) keeps this continuity only up to 6.5 mm
-//! (at most 0.1 % per step); beyond, its nearly conformal hollow gives steps of up to 54 %
-//! (see the `profile` module doc for why it is not the default yet).
+//! profile ([`Wheel::LmaFitted`]) nearly conforms to the rail from about 7 mm of shift; with
+//! each patch its own overlap it steps by up to 54 % there, with the common overlap shared
+//! ([`TwoPatch::SharedOverlap`], its setting) by at most 2.9 % to 10 mm (direct search) and
+//! 8.5 mm (tables); on its conforming flange root the tables step by 10 % at 9.55 mm (see the
+//! `profile` module doc).
 //!
 //! ## The sign of the cant
 //!
@@ -132,7 +134,82 @@ pub enum ContactError {
     },
 }
 
-/// Configuration of the contact model; `Default` = the settings of docs/PARAMETERS.md section 4.5.
+/// How the normal forces of two patches are taken when their overlaps meet (docs/PARAMETERS.md
+/// section 3.3).
+///
+/// With vertical overlaps `D_1 >= D_2` at the two minima of the gap (rail frame), `D_t` the
+/// overlap at the highest gap between them and `b` the valley barrier, let `c = D_t + b` be the
+/// overlap the two have in common above the barrier level. If `c <= 0` the overlaps are
+/// separate and both rules give each patch the force `F_i(D_i)` of its own law
+/// (`F_i(d) = (d cos(delta'_i) / G_i)^(3/2)`). If `c > 0` they meet:
+///
+/// * [`TwoPatch::Independent`]: still `F_i(D_i)` each. The common overlap is counted twice, and a
+///   second minimum that crosses the barrier threshold appears with its whole overlap: the force
+///   steps. In near-conformal contact (a wheel hollow nearly matching the rail head) the overlap
+///   is many millimetres wide and flat to a few micrometres, and it splits and joins that way on
+///   micrometre features of the profiles.
+/// * [`TwoPatch::SharedOverlap`]: with the own overlaps `h_i = max(0, D_i - c)` below the common
+///   level, `N_i = F_i(h_i) + w_i (F_1(D_1) - F_1(h_1))`, `w_i = h_i / (h_1 + h_2)`: the force of
+///   the deeper patch's common part is counted once and shared in proportion to the own
+///   overlaps. Continuous where a minimum appears (`h_2 -> 0`: `N_2 -> 0`, `N_1 -> F_1(D_1)`, the
+///   single patch), where the two exchange roles (symmetric) and where the overlaps part
+///   (`c -> 0`: `F_i(D_i)`); the total `F_1(D_1) + F_2(h_2)` moves smoothly with a new minimum
+///   (as `h_2^(3/2)`), only its split between the two points moves on the scale of `h_2`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TwoPatch {
+    /// Each patch the force of its own overlap.
+    Independent,
+    /// The force of the common overlap counted once, shared between the two patches.
+    SharedOverlap,
+}
+
+/// The wheel of a contact configuration and the contact settings it needs (docs/PARAMETERS.md
+/// sections 3.2 and 3.3); [`ContactConfig::default`] is [`DEFAULT_WHEEL`]'s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wheel {
+    /// The analytic LMA-type wheel with a pure 1:40 cone up to the nominal circle
+    /// ([`profile::WheelProfile::lma`]), [`TwoPatch::Independent`], one refinement step.
+    LmaCone,
+    /// The analytic LMA wheel fitted to the digitised one ([`profile::WheelProfile::lma_fitted`]),
+    /// [`TwoPatch::SharedOverlap`], [`FITTED_REFINE_STEPS`] refinement steps (its R89.8 hollow
+    /// nearly conforms to the rail's R80 shoulder from about 7 mm of shift).
+    LmaFitted,
+}
+
+/// The wheel of [`ContactConfig::default`]: the one constant to change to re-bake the tables
+/// with the other wheel.
+pub const DEFAULT_WHEEL: Wheel = Wheel::LmaCone;
+
+/// Refinement steps of the tables for [`Wheel::LmaFitted`]: each moves the contact point by at
+/// most one 0.1 mm wheel grid step, and on its conforming flange root the nodes' points lie up
+/// to about 1.2 mm from the minimum.
+pub const FITTED_REFINE_STEPS: usize = 20;
+
+impl Wheel {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Wheel::LmaCone => "lma-cone",
+            Wheel::LmaFitted => "lma-fitted",
+        }
+    }
+}
+
+impl std::str::FromStr for Wheel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "lma-cone" => Ok(Wheel::LmaCone),
+            "lma-fitted" => Ok(Wheel::LmaFitted),
+            _ => Err(format!(
+                "unknown wheel {s:?}: expected lma-cone or lma-fitted"
+            )),
+        }
+    }
+}
+
+/// Configuration of the contact model; `Default` = the settings of docs/PARAMETERS.md section 4.5
+/// with the wheel [`DEFAULT_WHEEL`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactConfig {
     /// Wheel profile (default: the analytic LMA-type wheel).
@@ -165,6 +242,11 @@ pub struct ContactConfig {
     pub table_grid: Grid,
     /// Rise of the gap (m) that separates two minima into two patches, default 5e-6.
     pub valley_barrier: f64,
+    /// Normal approaches of two patches whose overlaps meet, default [`TwoPatch::Independent`].
+    pub two_patch: TwoPatch,
+    /// Largest number of parabolic steps by which the tables refine a steep patch's contact
+    /// point, default 1 (see [`tables::ContactTable::lookup`]).
+    pub refine_steps: usize,
     /// Contact angle above which a patch counts as flange contact (rad), default 25 deg.
     pub flange_angle: f64,
     /// Speed floor of the creepage denominator (m/s), default 1.
@@ -178,6 +260,27 @@ pub struct ContactConfig {
 
 impl Default for ContactConfig {
     fn default() -> Self {
+        ContactConfig::with_wheel(DEFAULT_WHEEL)
+    }
+}
+
+impl ContactConfig {
+    /// The settings of docs/PARAMETERS.md section 4.5 with the wheel `w` and its settings.
+    pub fn with_wheel(w: Wheel) -> Self {
+        let base = ContactConfig::lma_cone();
+        match w {
+            Wheel::LmaCone => base,
+            Wheel::LmaFitted => ContactConfig {
+                wheel: WheelProfile::lma_fitted(),
+                two_patch: TwoPatch::SharedOverlap,
+                refine_steps: FITTED_REFINE_STEPS,
+                ..base
+            },
+        }
+    }
+
+    /// [`Wheel::LmaCone`]'s configuration.
+    fn lma_cone() -> Self {
         ContactConfig {
             wheel: WheelProfile::lma(),
             rail: RailProfile::chn60(),
@@ -194,6 +297,8 @@ impl Default for ContactConfig {
             use_tables: true,
             table_grid: Grid::default(),
             valley_barrier: 5e-6,
+            two_patch: TwoPatch::Independent,
+            refine_steps: 1,
             flange_angle: 25f64.to_radians(),
             creep_speed_floor: 1.0,
             spin_radius: None,
@@ -250,6 +355,7 @@ impl PatchBuilder {
         p[f::VALID] = if r.valid { 1.0 } else { 0.0 };
         p[f::AB] = e.ka / e.kb;
         p[f::SBAR] = r.s_barrier;
+        p[f::GBAR] = r.g_barrier;
         p
     }
 }
@@ -271,6 +377,10 @@ pub struct NonlinearContact {
     v_floor: f64,
     sin_flange: f64,
     spin_radius: f64,
+    /// [`TwoPatch::SharedOverlap`] on.
+    shared: bool,
+    /// Valley barrier (m).
+    barrier: f64,
 }
 
 /// Tables already built in this process, by configuration.
@@ -458,7 +568,12 @@ impl NonlinearContact {
             match cache.iter().find(|(c, _)| c == cfg) {
                 Some((_, t)) => Some(t.clone()),
                 None => {
-                    let t = Arc::new(ContactTable::build(&geom, &pb, cfg.table_grid));
+                    let t = Arc::new(ContactTable::build(
+                        &geom,
+                        &pb,
+                        cfg.table_grid,
+                        cfg.refine_steps,
+                    ));
                     cache.push((cfg.clone(), t.clone()));
                     Some(t)
                 }
@@ -480,6 +595,8 @@ impl NonlinearContact {
             v_floor: cfg.creep_speed_floor,
             sin_flange: cfg.flange_angle.sin(),
             spin_radius: cfg.r0,
+            shared: cfg.two_patch == TwoPatch::SharedOverlap,
+            barrier: cfg.valley_barrier,
         };
         model.spin_radius = match cfg.spin_radius {
             Some(r) if r > 0.0 && r.is_finite() => r,
@@ -660,8 +777,14 @@ impl NonlinearContact {
                 out.min_gap = out.min_gap.min(pose.qz + p[f::GAP]);
             }
         }
-        for p in pats.iter() {
-            let gap = pose.qz + p[f::GAP];
+        let depth = if self.shared {
+            self.shared_depths(pose, pats)
+        } else {
+            [-(pose.qz + pats[0][f::GAP]), -(pose.qz + pats[1][f::GAP])]
+        };
+        for (p, &d) in pats.iter().zip(depth.iter()) {
+            // the vertical overlap, negated
+            let gap = -d;
             if !(p[f::VALID] >= 0.5) || !(gap < 0.0) {
                 continue;
             }
@@ -722,6 +845,43 @@ impl NonlinearContact {
             out.n_patches += 1;
         }
         out.rail_force = [-out.force[1], -out.force[2]];
+    }
+}
+
+impl NonlinearContact {
+    /// The vertical overlaps of both patches by [`TwoPatch::SharedOverlap`], as the overlaps
+    /// that give each patch its normal force by its own force law (see [`TwoPatch`]).
+    #[inline]
+    fn shared_depths(&self, pose: &Pose, pats: &[Patch; 2]) -> [f64; 2] {
+        let g = [pose.qz + pats[0][f::GAP], pose.qz + pats[1][f::GAP]];
+        if !(pats[0][f::VALID] >= 0.5 && pats[1][f::VALID] >= 0.5) {
+            return [-g[0], -g[1]];
+        }
+        // the common overlap above the barrier level
+        let common = -(pose.qz + pats[0][f::GBAR] - self.barrier);
+        if !(common > 0.0) {
+            return [-g[0], -g[1]];
+        }
+        // normal force of patch i at vertical overlap d, and its inverse
+        let k = |i: usize| pats[i][f::COS] * pats[i][f::INVG];
+        let force = |i: usize, d: f64| {
+            let x = (d * k(i)).max(0.0);
+            x * x.sqrt()
+        };
+        let own = [(-g[0] - common).max(0.0), (-g[1] - common).max(0.0)];
+        let a = usize::from(g[1] < g[0]);
+        let shared = force(a, -g[a]) - force(a, own[a]);
+        let sum = own[0] + own[1];
+        let w = if sum > 0.0 {
+            [own[0] / sum, own[1] / sum]
+        } else {
+            // both minima at the barrier level (the limit of a vanishing second minimum)
+            [1.0 - a as f64, a as f64]
+        };
+        std::array::from_fn(|i| {
+            let n = force(i, own[i]) + w[i] * shared;
+            n.powf(2.0 / 3.0) / k(i)
+        })
     }
 }
 

@@ -12,8 +12,8 @@
 //!   tangent to the second and to a straight 70° flange face through (37.1 mm, 10 mm) (measured
 //!   from the back face at s = 70 mm), a tip arc tangent to the face with its apex at h = 28 mm,
 //!   s = 53.6 mm (flange height 28 mm), and a 70° back of flange to s = 70 mm.
-//!   - [`WheelProfile::lma`], the default ([`LMA_CONE_BAND`]): the cone up to the nominal
-//!     circle, R500 to 12 mm, R60 to 33 mm (root arc R ~7.3 mm).
+//!   - [`WheelProfile::lma`], the default ([`LMA_CONE_BAND`], [`super::Wheel::LmaCone`]): the
+//!     cone up to the nominal circle, R500 to 12 mm, R60 to 33 mm (root arc R ~7.3 mm).
 //!   - [`WheelProfile::lma_fitted`] ([`LMA_FITTED_BAND`]): the cone to s = -4.27 mm, R449.7
 //!     through the nominal circle (slope 0.0345 there) to 10.78 mm, R89.8 to 28.47 mm.
 //! * Digitised profiles (two-column text, mm) are smoothed by a local least-squares quadratic over
@@ -53,20 +53,28 @@
 //! contact sits 6.05 mm on the field side of the nominal circle on all three (rolling radius
 //! 0.42985 m default, 0.42983 m fitted and digitised).
 //!
-//! **Why the fitted wheel is not the default.** With it, the contact model loses properties
-//! its tests require: the energy test (`vehicle_energy`: creep off, car body displaced 10 mm
-//! laterally, 10 mm vertically and 5 mrad in roll, 108 J) drifts by 44 J with the tables (117 J
-//! through the normal forces alone) and 10.3 J with the direct search (19 J normal forces
-//! alone), against 0.08 J and 0.06 J with the default wheel; tables and direct search differ by
-//! 96 % of the force at y = 7.13 mm (`contact_tables`); the force at constant overlap steps by up
-//! to 54 % over 1 um beyond 6.5 mm (`contact_forces`). Part of it is the R89.8 hollow, nearly
-//! conformal with the rail's R80 shoulder from about 7 mm of shift (as the real LMA wheel on
-//! CHN60 is), where the gap has shallow double minima that the two-patch rule (the deepest
-//! minimum and the deepest other one behind a 5 um barrier) does not resolve; the digitised
-//! wheel behaves the same way (a 143 % step at 9.85 mm). Whether the wheelsets of the energy
-//! test reach that band was not measured; the direct search's drift is a quarter of the
-//! tables', so the tables add to it. The cause is not established. The switch is one line in
-//! [`super::ContactConfig::default`] once the contact model conserves energy with this wheel.
+//! **Near-conformal contact on the fitted wheel.** From about 7 mm of shift its R89.8 hollow
+//! nearly conforms to the rail's R80 shoulder (as the real LMA wheel on CHN60 does): at 7.13 mm
+//! and 80 um of vertical overlap the overlap spans s = 0 to 24 mm and the gap inside it is
+//! flat to 5 um over 11-16 mm. Micrometre features then split it into two minima; one of them
+//! is the analytic head's own 6.9 um height step where its R300 and R80 arcs meet (|u| =
+//! 10.08 mm, the rounded centres of section 3.1; 2.2 um at the R80/R13 joint, 10.8 um at the
+//! R13/flank joint). With each patch the force of its own overlap
+//! ([`super::TwoPatch::Independent`]) a second minimum appears with its whole overlap as soon as
+//! the gap rises by the 5 um barrier between the two, and the tables (which accept any rise)
+//! and the direct search (5 um) disagree: the force at constant overlap steps by 54 % over 1 um
+//! of shift at 7.66 mm, tables and direct search differ by 96 % at 7.13 mm (157 kN against
+//! 81 kN: two patches of 78 um each against one), and the energy test drifted by 44 J of
+//! 108 J. The normal problem itself is not ill-conditioned there: with the default worn-tread
+//! law `G` does not depend on the curvatures, and the curvature sums stay well apart
+//! (`B = 0.7/m` against `A = 1.16/m` on the hollow, far from the `0.01/m` clamp). What is
+//! ill-conditioned is where in the flat overlap the contact point lies. The cure is the
+//! [`super::TwoPatch::SharedOverlap`] rule (the common overlap counted once and its force
+//! shared) and converged refinement of steep patches in the tables
+//! ([`super::FITTED_REFINE_STEPS`]), both part of [`super::Wheel::LmaFitted`]: force steps 2.9 %
+//! to 10 mm (direct) and to 8.5 mm (tables), the energy test's full disturbance (8.2 mm of
+//! shift) within 0.033 J of 144 J (the cone-band wheel: 0.28 J). The default stays
+//! [`super::DEFAULT_WHEEL`] = the cone band until the tables are re-baked with the fitted wheel.
 use std::path::Path;
 
 use super::ContactError;
@@ -611,7 +619,7 @@ impl WheelProfile {
     }
 
     /// The analytic LMA-type wheel with the running band fitted to the digitised LMA wheel,
-    /// [`LMA_FITTED_BAND`] (see the module doc for why it is not the default yet).
+    /// [`LMA_FITTED_BAND`] (its contact settings: [`super::Wheel::LmaFitted`]).
     pub fn lma_fitted() -> Self {
         Self::lma_with(&LMA_FITTED_BAND).expect("the fitted band joins")
     }

@@ -13,7 +13,7 @@ use super::profile::index_of;
 use super::PatchBuilder;
 
 /// Number of interpolated values per patch.
-pub const NF: usize = 17;
+pub const NF: usize = 18;
 
 /// Indices into a patch record.
 pub mod f {
@@ -51,6 +51,9 @@ pub mod f {
     pub const AB: usize = 15;
     /// Wheel coordinate of the gap's highest point between two patches (m).
     pub const SBAR: usize = 16;
+    /// Gap relative to `Q_z` at the highest point between two patches (m; meaningful only when
+    /// both patches are valid).
+    pub const GBAR: usize = 17;
 }
 
 /// One patch record.
@@ -134,6 +137,8 @@ pub struct ContactTable {
     nodes: Vec<[Patch; 2]>,
     /// Per cell, at the index of its lower-left node (the last row and column are unused).
     cells: Vec<Cell>,
+    /// Largest number of parabolic steps refining a steep patch (see [`ContactTable::lookup`]).
+    refine_steps: usize,
 }
 
 /// The four nodes of the cell whose lower-left node is `k` on a grid of `ny` nodes per row:
@@ -177,8 +182,9 @@ fn cell_of(nodes: [&[Patch; 2]; 4]) -> Cell {
 }
 
 impl ContactTable {
-    /// Builds the tables by the direct search at every node (in parallel).
-    pub fn build(geom: &Geometry, pb: &PatchBuilder, grid: Grid) -> Self {
+    /// Builds the tables by the direct search at every node (in parallel); a steep patch near
+    /// contact is refined by up to `refine_steps` parabolic steps at lookup.
+    pub fn build(geom: &Geometry, pb: &PatchBuilder, grid: Grid, refine_steps: usize) -> Self {
         let nodes: Vec<[Patch; 2]> = (0..grid.np * grid.ny)
             .into_par_iter()
             .map(|k| {
@@ -211,6 +217,7 @@ impl ContactTable {
             inv_dp: 1.0 / grid.dp,
             nodes,
             cells,
+            refine_steps,
         }
     }
 
@@ -227,7 +234,10 @@ impl ContactTable {
     /// had its highest gap between them). Shortcuts: far from contact (all node gaps more than SKIP
     /// clear) the node gaps are interpolated; on the tread with a single contact point per node
     /// within CLUSTER of each other the nearest node alone is a candidate. On steep patches
-    /// (`|t| > STEEP`) within NEAR of contact one parabolic step in `s` follows. What these tests
+    /// (`|t| > STEEP`) within NEAR of contact parabolic steps in `s` follow, each of at most one
+    /// wheel grid step, while they lower the gap, up to `refine_steps` of them (one by default;
+    /// where wheel and rail nearly conform the gap is flat over millimetres and the nodes'
+    /// points can lie several grid steps from its minimum). What these tests
     /// need of the four nodes (their smallest gap, primary slots, the one-candidate condition and
     /// the smallest secondary gap) is the cell's summary, computed when the tables are built, so
     /// that a lookup reads one summary instead of scanning the nodes (the same decisions: test
@@ -245,7 +255,7 @@ impl ContactTable {
             Located::Outside => false,
             Located::Done => true,
             Located::One(p) => {
-                one_candidate(geom, pose, qz, p, &mut out[0]);
+                one_candidate(geom, pose, qz, p, self.refine_steps, &mut out[0]);
                 true
             }
         }
@@ -273,7 +283,14 @@ impl ContactTable {
                 Located::Outside => false,
                 Located::Done => true,
                 Located::One(p) => {
-                    one_candidate(geom, poses[w].0, poses[w].2, p, &mut out[w][0]);
+                    one_candidate(
+                        geom,
+                        poses[w].0,
+                        poses[w].2,
+                        p,
+                        self.refine_steps,
+                        &mut out[w][0],
+                    );
                     true
                 }
             };
@@ -374,6 +391,7 @@ impl ContactTable {
         // the second patch: the lowest candidate at least SEP away from the first whose gap
         // rises between the two (checked where its node had its highest gap between them, else
         // at the midpoint; any rise, the candidate gaps being upper bounds of the minima)
+        // (the gap there when it rises, for the shared-overlap rule of the forces)
         let separate = |i: usize| {
             let (lo, hi) = (s_of(a).min(s_of(i)), s_of(a).max(s_of(i)));
             let st = nodes[cand[i].3][cand[i].4][f::SBAR];
@@ -382,12 +400,14 @@ impl ContactTable {
             } else {
                 0.5 * (lo + hi)
             };
-            geom.wheel.samples.eval(sm).is_some_and(|(h, dh, _)| {
+            geom.wheel.samples.eval(sm).and_then(|(h, dh, _)| {
                 let (qy_m, qz_m) = geom.trace_rt(pose, sm, geom.r0 + h, -dh);
-                qz_m - rail.value_or(pose.qy + qy_m, NO_RAIL) > cand[a].0.max(cand[i].0)
+                let gm = qz_m - rail.value_or(pose.qy + qy_m, NO_RAIL);
+                (gm > cand[a].0.max(cand[i].0)).then_some(gm)
             })
         };
         let mut b = usize::MAX;
+        let mut gbar = 1.0;
         let mut tried = [false; 8];
         // (a single candidate has no second patch)
         for _ in 0..if nc > 1 { 3 } else { 0 } {
@@ -404,14 +424,16 @@ impl ContactTable {
                 break;
             }
             tried[next] = true;
-            if separate(next) {
+            if let Some(gm) = separate(next) {
                 b = next;
+                gbar = gm;
                 break;
             }
         }
+        let steps = self.refine_steps;
         let fill = |i: usize, o: &mut Patch| {
             let c = cand[i];
-            fill(geom, pose, qz, &nodes[c.3][c.4], (c.0, c.1, c.2), o);
+            fill(geom, pose, qz, &nodes[c.3][c.4], (c.0, c.1, c.2), steps, o);
         };
         if b == usize::MAX {
             fill(a, &mut out[0]);
@@ -420,6 +442,8 @@ impl ContactTable {
             let (i0, i1) = if s_of(b) < s_of(a) { (b, a) } else { (a, b) };
             fill(i0, &mut out[0]);
             fill(i1, &mut out[1]);
+            out[0][f::GBAR] = gbar;
+            out[1][f::GBAR] = gbar;
             if out[1][f::S] < out[0][f::S] {
                 out.swap(0, 1);
             }
@@ -447,8 +471,15 @@ enum Located<'a> {
 /// The patch record of the single candidate `p` (a node's primary slot) at `pose`: its exact
 /// gap at the node's wheel point, then [`fill`].
 #[inline(always)]
-fn one_candidate(geom: &Geometry, pose: &SearchPose, qz: f64, p: &Patch, o: &mut Patch) {
-    fill(geom, pose, qz, p, candidate_gap(geom, pose, p), o);
+fn one_candidate(
+    geom: &Geometry,
+    pose: &SearchPose,
+    qz: f64,
+    p: &Patch,
+    steps: usize,
+    o: &mut Patch,
+) {
+    fill(geom, pose, qz, p, candidate_gap(geom, pose, p), steps, o);
 }
 
 /// The exact gap, `Q_y` and `Q_z` `(gap, qy, qz)` of a candidate at its node's wheel point.
@@ -462,8 +493,8 @@ fn candidate_gap(geom: &Geometry, pose: &SearchPose, p: &Patch) -> (f64, f64, f6
 /// A patch record from the node record `src` of a candidate with gap, `Q_y` and `Q_z`
 /// `(gap, qy, qz_c)` at `pose` (height `qz`): the node's fields, field by field (GAP, QY, QZ,
 /// SIN, COS and VALID are set here: inline moves instead of a call to copy the whole record),
-/// a steep patch in or near contact refined by one parabolic step in `s`, the contact angle
-/// from the rail slope.
+/// a steep patch in or near contact refined by up to `steps` parabolic steps in `s`, the
+/// contact angle from the rail slope.
 #[inline(always)]
 fn fill(
     geom: &Geometry,
@@ -471,6 +502,7 @@ fn fill(
     qz: f64,
     src: &Patch,
     (gap, qy, qz_c): (f64, f64, f64),
+    steps: usize,
     o: &mut Patch,
 ) {
     let rail = &geom.rail.samples;
@@ -490,7 +522,7 @@ fn fill(
         o[k] = src[k];
     }
     let (mut best, mut bq) = (gap, (qy, qz_c));
-    // steep patch in or near contact: one parabolic step in s
+    // steep patch in or near contact: parabolic steps in s
     if o[f::T].abs() > STEEP && qz + best < NEAR {
         let wh = &geom.wheel.samples;
         let ev = |s: f64| {
@@ -505,21 +537,29 @@ fn fill(
                 )
             })
         };
-        let (s0, ds) = (o[f::S], wh.dx);
-        if let (Some(m), Some(z), Some(p)) = (ev(s0 - ds), ev(s0), ev(s0 + ds)) {
-            let den = m.0 - 2.0 * z.0 + p.0;
-            if den > 0.0 && m.0 < FAR_GAP && p.0 < FAR_GAP {
-                let s1 = s0 + (0.5 * (m.0 - p.0) / den).clamp(-1.0, 1.0) * ds;
-                if let Some(r) = ev(s1) {
-                    if r.0 < best {
-                        best = r.0;
-                        bq = (r.1, r.2);
-                        o[f::S] = s1;
-                        o[f::RAD] = geom.r0 + r.3;
-                        o[f::T] = -r.4;
-                        o[f::XARM] = o[f::RAD] * o[f::T] - s1;
+        let ds = wh.dx;
+        for _ in 0..steps {
+            let s0 = o[f::S];
+            let mut moved = false;
+            if let (Some(m), Some(z), Some(p)) = (ev(s0 - ds), ev(s0), ev(s0 + ds)) {
+                let den = m.0 - 2.0 * z.0 + p.0;
+                if den > 0.0 && m.0 < FAR_GAP && p.0 < FAR_GAP {
+                    let s1 = s0 + (0.5 * (m.0 - p.0) / den).clamp(-1.0, 1.0) * ds;
+                    if let Some(r) = ev(s1) {
+                        if r.0 < best {
+                            best = r.0;
+                            bq = (r.1, r.2);
+                            o[f::S] = s1;
+                            o[f::RAD] = geom.r0 + r.3;
+                            o[f::T] = -r.4;
+                            o[f::XARM] = o[f::RAD] * o[f::T] - s1;
+                            moved = true;
+                        }
                     }
                 }
+            }
+            if !moved {
+                break;
             }
         }
     }

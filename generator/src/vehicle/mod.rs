@@ -112,6 +112,13 @@ pub fn default_contact() -> Result<crate::contact::NonlinearContact, crate::cont
     crate::contact::NonlinearContact::new(&crate::contact::ContactConfig::default())
 }
 
+/// The full nonlinear contact model with the wheel `w` (docs/PARAMETERS.md section 3.2).
+pub fn contact_with_wheel(
+    w: crate::contact::Wheel,
+) -> Result<crate::contact::NonlinearContact, crate::contact::ContactError> {
+    crate::contact::NonlinearContact::new(&crate::contact::ContactConfig::with_wheel(w))
+}
+
 /// One run: prepares the equilibrium at `cfg.speed` and simulates `deck` (convenience; for many
 /// runs build a [`Prepared`] once and call [`Prepared::run`]).
 pub fn simulate<C: WheelRail>(
