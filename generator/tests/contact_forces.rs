@@ -4,8 +4,10 @@ use generator::contact::creep::creep_forces;
 use generator::contact::{ContactConfig, NonlinearContact, TwoPatch, Wheel};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelsetState};
 
+/// The cone-band wheel's model (the default wheel of the baked tables), named so that these
+/// tests keep checking it whichever wheel `contact::DEFAULT_WHEEL` names.
 fn model() -> NonlinearContact {
-    NonlinearContact::new(&ContactConfig::default()).expect("default contact model")
+    NonlinearContact::new(&ContactConfig::with_wheel(Wheel::LmaCone)).expect("cone-band model")
 }
 
 /// The contact model with the wheel fitted to the digitised LMA profile and its settings.
@@ -393,7 +395,7 @@ fn forces_stay_continuous_through_contact_jumps() {
     // Two-point contact carries the load across each jump, so the force changes smoothly.
     let (worst, y, two) = largest_force_step(&model(), 0.010);
     eprintln!(
-        "default: largest relative force step over 1 um: {worst:.3} at y = {:.3} mm; {two} of \
+        "cone band: largest relative force step over 1 um: {worst:.3} at y = {:.3} mm; {two} of \
          10000 poses in two-point contact",
         y * 1e3
     );

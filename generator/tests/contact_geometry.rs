@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use generator::contact::conicity::DeltaR;
 use generator::contact::geometry::SearchPose;
 use generator::contact::profile::{read_two_column, RailProfile, WheelProfile};
-use generator::contact::{ContactConfig, ContactPoint, NonlinearContact};
+use generator::contact::{ContactConfig, ContactPoint, NonlinearContact, Wheel};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelsetState};
 
 fn shared_dir() -> Option<PathBuf> {
@@ -289,10 +289,7 @@ fn delta_r(m: &NonlinearContact) -> DeltaR {
 
 /// The fitted analytic wheel on the analytic CHN60 head.
 fn fitted() -> ContactConfig {
-    ContactConfig {
-        wheel: WheelProfile::lma_fitted(),
-        ..Default::default()
-    }
+    ContactConfig::with_wheel(Wheel::LmaFitted)
 }
 
 /// The fitted wheel against known values, without the digitised profiles: EN 15302 conicity
@@ -338,6 +335,23 @@ fn fitted_lma_wheel_gives_the_lma_running_band() {
         y * 1e3
     );
     assert!(jump < 5e-3, "contact jump {jump} m at y = {y} m");
+    // the cone-band wheel fails the conicity band, the growth and the jump bound
+    let c = delta_r(&direct(ContactConfig::with_wheel(Wheel::LmaCone)));
+    let (c1, c3, c5) = (
+        c.en15302_conicity(0.001).unwrap(),
+        c.en15302_conicity(0.003).unwrap(),
+        c.en15302_conicity(0.005).unwrap(),
+    );
+    let (cy, cj) = c.largest_contact_jump(0.0085);
+    eprintln!(
+        "cone band: EN 15302 {c1:.4} / {c3:.4} / {c5:.4} at 1 / 3 / 5 mm, contact jump {:.2} mm \
+         at y = {:.2} mm",
+        cj * 1e3,
+        cy * 1e3
+    );
+    assert!((c3 - PUBLISHED_LMA_CHN60_CONICITY).abs() > 0.008, "{c3}");
+    assert!(c5 < c3 + 0.008 && c3 < c1 + 0.006, "{c1} {c3} {c5}");
+    assert!(cj > 5e-3, "{cj}");
 }
 
 /// The fitted wheel on the analytic head against the digitised LMA wheel on the digitised CHN60
@@ -353,17 +367,34 @@ fn fitted_lma_wheel_follows_the_digitised_delta_r_to_8_mm() {
     let d = delta_r(&direct(ContactConfig {
         wheel: w,
         rail: r,
-        ..Default::default()
+        ..ContactConfig::with_wheel(Wheel::LmaCone)
     }));
+    // the tolerance: 0.02 mm + 5 % where both run on the hollow tread (the digitised profiles
+    // are smoothed over +-0.5 mm, the analytic head is within 0.0045 mm of the digitised one),
+    // 0.3 mm from 6.5 mm, where the near-conforming hollow moves the contact by millimetres
+    let tolerance = |y: f64, gd: f64| {
+        if y <= 0.0065 + 1e-12 {
+            (0, 2e-5 + 0.05 * gd.abs())
+        } else {
+            (1, 3e-4)
+        }
+    };
+    // the cone-band wheel is outside it
+    let c = delta_r(&direct(ContactConfig::with_wheel(Wheel::LmaCone)));
+    let cone_out = (0..=160)
+        .map(|i| i as f64 * 5e-5)
+        .filter(|&y| {
+            let gd = d.at(y).unwrap();
+            (c.at(y).unwrap() - gd).abs() > tolerance(y, gd).1
+        })
+        .count();
+    eprintln!("cone band: outside the Δr tolerance at {cone_out} of 161 shifts");
+    assert!(cone_out > 10, "{cone_out}");
     let mut worst = [(0.0f64, 0.0f64); 2];
     for i in 0..=160 {
         let y = i as f64 * 5e-5;
         let (ga, gd) = (a.at(y).unwrap(), d.at(y).unwrap());
-        let (k, tol) = if y <= 0.0065 + 1e-12 {
-            (0, 2e-5 + 0.05 * gd.abs())
-        } else {
-            (1, 3e-4)
-        };
+        let (k, tol) = tolerance(y, gd);
         let excess = (ga - gd).abs() / tol;
         if excess > worst[k].0 {
             worst[k] = (excess, y);

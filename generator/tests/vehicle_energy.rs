@@ -60,7 +60,7 @@ fn energy_is_conserved_with_the_nonlinear_contact_without_creep() {
 /// band where its R89.8 hollow nearly conforms to the rail's R80 shoulder (from about 7 mm), and
 /// the energy stays within 0.1 % (0.033 J of 144 J measured; the cone-band wheel 0.28 J at
 /// 7.8 mm). With each patch its own overlap (`TwoPatch::Independent`) the same wheel drifts by
-/// 44 J of 108 J (a 10 mm disturbance of the body).
+/// 188 J of 144 J.
 #[test]
 fn energy_is_conserved_with_the_fitted_wheel_in_its_conforming_band() {
     let c = NonlinearContact::new(&ContactConfig {
