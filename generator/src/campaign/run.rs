@@ -146,7 +146,7 @@ pub fn prepare_inputs(s: &CampaignSettings, shard: Shard) -> Result<Inputs, RunE
             .map_err(|e| RunError::Invalid(e.to_string()))?
             .as_bytes(),
     );
-    h.update(format!("{:?}", ContactConfig::default()).as_bytes());
+    h.update(ContactConfig::default().hash_text().as_bytes());
     h.update(format!("{track:?}").as_bytes());
     let file = CampaignFile {
         settings: s.clone(),
