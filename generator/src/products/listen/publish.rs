@@ -124,8 +124,8 @@ impl Sinks {
         let mqtt = cfg.mqtt.as_ref().map(|m| {
             let mut opts = MqttOptions::new(m.client_id.clone(), m.host.clone(), m.port);
             opts.set_keep_alive(Duration::from_secs(30));
-            // the broker keeps the session over a reconnect: unacknowledged messages are sent
-            // again
+            // persistent broker state (no clean start): what was not acknowledged before a
+            // reconnect is sent again after it
             opts.set_clean_session(false);
             let (client, mut eventloop) = AsyncClient::new(opts, m.queue.max(10));
             let acked = Arc::new(AtomicU64::new(0));
