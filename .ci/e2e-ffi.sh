@@ -22,7 +22,6 @@ diff -u firmware_core/ffi/include/firmware_ffi.h "$out/firmware_ffi.h"
 
 echo "--- static library and C example"
 cargo build --quiet --locked -p firmware_ffi --release
-cargo build --quiet --locked -p generator --release
 gcc -std=c11 -Wall -Wextra -Werror -O2 -I firmware_core/ffi/include \
   firmware_core/ffi/examples/replay.c target/release/libfirmware_ffi.a -lpthread -ldl -lm -o "$out/replay_c"
 
@@ -40,7 +39,10 @@ else
   echo "NOTICE: ../shared not found; replaying the built-in synthetic motion $record"
 fi
 
-gen=target/release/generator
+# the generator built by `cargo test --workspace` (test profile): replay's frames do not depend
+# on the optimisation level, and a second, release build of the generator would cost minutes
+gen=${GENERATOR:-target/debug/generator}
+[ -x "$gen" ] || cargo build --quiet --locked -p generator
 for mode in deck ground; do
   echo "--- $record, $mode mode, bridge 2.9 Hz, 100 Hz: generator replay vs C example"
   "$gen" replay "$record" --pga 4 --bridge-freq 2.9 --mode "$mode" --table "$table" \

@@ -24,8 +24,9 @@ rustup target add thumbv7em-none-eabihf >/dev/null 2>&1 || true
 
 out=target/e2e
 mkdir -p "$out"
-cargo build --quiet --locked -p generator --release
-gen=target/release/generator
+# the generator built by `cargo test --workspace` (test profile); see e2e-ffi.sh
+gen=${GENERATOR:-target/debug/generator}
+[ -x "$gen" ] || cargo build --quiet --locked -p generator
 
 table=tables/derailment_fragility.drft
 if [ ! -f "$table" ]; then
