@@ -32,7 +32,7 @@ use generator::contact::simple::SimpleContact;
 use generator::contact::{ContactConfig, NonlinearContact};
 use generator::track::TrackParams;
 use generator::vehicle::model::{dof, N_DOF};
-use generator::vehicle::system::CarSystem;
+use generator::vehicle::system::wheelset_state;
 use generator::vehicle::{Prepared, SimConfig, Vehicle};
 use generator::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 use rand::SeedableRng;
@@ -226,8 +226,7 @@ fn benches(c: &mut Criterion) {
     // the wheelsets of `xs`, lateral velocity 0.01 m/s
     let mut v_lat = [0.0; N_DOF];
     (0..4).for_each(|k| v_lat[dof::wheelset(k)] = 0.01);
-    let ws: [WheelsetState; 4] =
-        std::array::from_fn(|k| CarSystem::<NonlinearContact>::wheelset_state(&xs, &v_lat, k));
+    let ws: [WheelsetState; 4] = std::array::from_fn(|k| wheelset_state(&xs, &v_lat, k));
     g.bench_function("contact_8_wheels_nonlinear", |b| {
         b.iter(|| {
             let mut s = 0.0;

@@ -7,7 +7,7 @@ use generator::bridge::fem::{FemBridge, FemConfig};
 use generator::bridge::BridgeProperties;
 use generator::track::TrackParams;
 use generator::vbi::check::{compare, excitation_stats};
-use generator::vbi::{run, DeckSource, Train, VbiConfig, VbiOutcome};
+use generator::vbi::{run, FemDeck, Train, VbiConfig, VbiOutcome};
 use generator::vehicle::model::N_DOF;
 use generator::vehicle::{default_contact, Prepared, Vehicle};
 
@@ -55,7 +55,7 @@ fn static_rail_loads_carry_the_train_weight_to_the_bridge() {
     let c = default_contact().unwrap();
     let p = Prepared::new(&Vehicle::default_set(), &track(), &c, 300.0 / 3.6).unwrap();
     let ag: [f64; 0] = [];
-    let deck = DeckSource::new(&b, &ag, 0.01);
+    let deck = FemDeck::new(&b, &ag, 0.01);
     let cars = 3;
     let mut t = Train::new(&p.model, &c, cars, 25.0, 80.0, p.speed, deck);
     let x: Vec<f64> = (0..cars).flat_map(|_| p.x0).collect();

@@ -215,7 +215,7 @@ fn energy_error_with<C: WheelRail>(c: &C, d: Disturbance) -> (f64, f64, f64) {
     x0[dof::CAR_Z] += d[0];
     x0[dof::CAR_Y] += d[1];
     x0[dof::CAR_PHI] += d[2];
-    let mut sys = CarSystem::new(m, c, None, p.speed);
+    let mut sys = CarSystem::at_rest(m, c, p.speed);
     let mut z = Zhai::new(1e-4);
     z.init(&mut sys, 0.0, &x0, &[0.0; N_DOF], &p.s0);
     // Total energy = kinetic + gravity + suspension + rail foundation + contact, the contact's

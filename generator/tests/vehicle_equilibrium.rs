@@ -47,7 +47,7 @@ fn unexcited_ten_second_run_stays_at_rest() {
     assert_eq!(r.outcome, Outcome::Completed);
     assert!(r.max_lift.abs() < 1e-6, "lift {}", r.max_lift);
     // Re-run with a history of the full state: compare the final state with the start.
-    let mut sys = generator::vehicle::system::CarSystem::new(&p.model, &c, None, p.speed);
+    let mut sys = generator::vehicle::system::CarSystem::at_rest(&p.model, &c, p.speed);
     let mut z = generator::integrate::Zhai::new(1e-4);
     z.init(&mut sys, 0.0, &p.x0, &[0.0; N_DOF], &p.s0);
     let mut worst: f64 = 0.0;

@@ -98,6 +98,81 @@ pub struct DeckPose {
     pub vtheta: f64,
 }
 
+/// The seam between a bridge and the vehicle: the absolute pose of the deck beneath the track
+/// at a distance along the track and a time. The decoupled deck ([`DeckMotion`], the same pose
+/// under every wheel), the finite-element deck of the coupled train-bridge model
+/// ([`crate::vbi::FemDeck`]) and the deck at rest ([`AtRest`]) implement it.
+pub trait DeckSource {
+    /// Absolute deck pose at `x` (m along the track) and time `t` (s).
+    fn pose(&self, x: f64, t: f64) -> DeckPose;
+
+    /// Whether the pose is the same at every `x` (a deck that moves as a whole): the vehicle
+    /// then evaluates it once per evaluation instead of once per wheelset.
+    fn uniform(&self) -> bool {
+        false
+    }
+}
+
+impl DeckSource for DeckMotion {
+    /// The decoupled deck's lateral motion and roll at `t` (the same at every `x`).
+    #[inline]
+    fn pose(&self, _x: f64, t: f64) -> DeckPose {
+        let s = self.at(t);
+        DeckPose {
+            y: s.y,
+            vy: s.vy,
+            theta: s.theta,
+            vtheta: s.vtheta,
+            ..DeckPose::default()
+        }
+    }
+
+    fn uniform(&self) -> bool {
+        true
+    }
+}
+
+impl<T: DeckSource + ?Sized> DeckSource for &T {
+    #[inline]
+    fn pose(&self, x: f64, t: f64) -> DeckPose {
+        (**self).pose(x, t)
+    }
+
+    fn uniform(&self) -> bool {
+        (**self).uniform()
+    }
+}
+
+/// An optional deck: none is the deck at rest.
+impl<T: DeckSource> DeckSource for Option<T> {
+    #[inline]
+    fn pose(&self, x: f64, t: f64) -> DeckPose {
+        match self {
+            Some(d) => d.pose(x, t),
+            None => DeckPose::default(),
+        }
+    }
+
+    fn uniform(&self) -> bool {
+        self.as_ref().is_none_or(|d| d.uniform())
+    }
+}
+
+/// A deck that does not move (the track on rigid ground).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AtRest;
+
+impl DeckSource for AtRest {
+    #[inline]
+    fn pose(&self, _x: f64, _t: f64) -> DeckPose {
+        DeckPose::default()
+    }
+
+    fn uniform(&self) -> bool {
+        true
+    }
+}
+
 /// The intensity measures ([`crate::spectra::ims_deck`]) of a deck's lateral motion.
 pub fn ims_of_deck(deck: &DeckMotion) -> crate::spectra::Ims {
     crate::spectra::ims_deck(&deck.lateral_acc, &deck.lateral_vel, &deck.lateral, deck.dt)

@@ -79,7 +79,7 @@
 pub mod check;
 pub mod train;
 
-pub use train::{DeckSource, Train};
+pub use train::{FemDeck, Train};
 
 use crate::bridge::deck::DeckPose;
 use crate::bridge::fem::{newmark, FemBridge, FemError, Newmark};
@@ -266,7 +266,7 @@ pub fn run<C: WheelRail>(
     let dtb = cfg.dt * m as f64;
     let mut nm = Newmark::new(bridge, dtb, ray)?;
     let model = &prepared.model;
-    let deck = DeckSource::new(bridge, ag, if ag.is_empty() { 1.0 } else { dt_g });
+    let deck = FemDeck::new(bridge, ag, if ag.is_empty() { 1.0 } else { dt_g });
     let x0 = cfg
         .start_x
         .unwrap_or((cfg.cars - 1) as f64 * cfg.car_length - model.wheelset_x[3] + 5.0);

@@ -6,25 +6,25 @@
 //! [`crate::vehicle::model`]) and its yaw-damper states. Cars are not coupled to each other
 //! (no couplers: the paper's train model is a chain of independent cars on the bridge).
 //!
-//! The deck pose under each wheelset comes from [`DeckSource`]: the bridge state predicted over
+//! The deck pose under each wheelset comes from [`FemDeck`] (a [`DeckSource`]): the bridge state predicted over
 //! the current bridge step, `P(τ) = P_u + τ P_v + τ²/2 P_a` (Taylor from the last bridge state),
 //! plus the rigid ground motion; off the bridge the track moves with the ground. Each evaluation
 //! accumulates the rail-foundation reaction on the deck, `F = K_r (q_r − q_d) + C_r (q̇_r − q̇_d)`
 //! per rail and direction, reduced to the girder axis by eq. 5 transposed:
 //! `(F_y, F_z, M_x) = (F_y, F_z, −H_r F_y ± L_r F_z)` (+ left rail).
 
-use crate::bridge::deck::DeckPose;
+use crate::bridge::deck::{DeckPose, DeckSource};
 use crate::bridge::fem::FemBridge;
 use crate::integrate::SecondOrderSystem;
 use crate::track::rail_base;
 use crate::vehicle::model::{dof, wheel_index, Model, N_DOF, N_WHEELS};
-use crate::vehicle::system::{rail_head, CarSystem};
-use crate::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
+use crate::vehicle::system::car_forces;
+use crate::wheel_rail::{Side, WheelRail, WheelResult};
 
 /// The deck beneath the train during one bridge step: the bridge state at its start and the
 /// ground motion.
 #[derive(Debug, Clone)]
-pub struct DeckSource<'b> {
+pub struct FemDeck<'b> {
     /// The bridge model.
     pub bridge: &'b FemBridge,
     /// Time of the bridge state (s).
@@ -45,7 +45,7 @@ pub struct DeckSource<'b> {
     pub dt_g: f64,
 }
 
-impl<'b> DeckSource<'b> {
+impl<'b> FemDeck<'b> {
     /// A source for `bridge` driven by ground acceleration `ag` (m/s², step `dt_g`), bridge at rest.
     pub fn new(bridge: &'b FemBridge, ag: &'b [f64], dt_g: f64) -> Self {
         let n = bridge.n_dofs();
@@ -80,9 +80,12 @@ impl<'b> DeckSource<'b> {
         let l = |s: &[f64]| s[i] + w * (s[i + 1] - s[i]);
         (l(self.ag), l(&self.vg), l(&self.yg))
     }
+}
 
-    /// Absolute deck pose at `x` (m) and time `t` (s).
-    pub fn pose(&self, x: f64, t: f64) -> DeckPose {
+impl DeckSource for FemDeck<'_> {
+    /// Absolute deck pose at `x` (m from the bridge start) and time `t` (s): the bridge's
+    /// predicted pose plus the ground's; the ground's alone off the bridge.
+    fn pose(&self, x: f64, t: f64) -> DeckPose {
         let (_, vg, yg) = self.ground(t);
         let tau = t - self.t0;
         let mut p = match (
@@ -120,7 +123,7 @@ pub struct Train<'a, C: WheelRail> {
     /// Speed (m/s).
     pub speed: f64,
     /// Deck beneath the train.
-    pub deck: DeckSource<'a>,
+    pub deck: FemDeck<'a>,
     /// Contact results of the last evaluation, `[car][wheel]`.
     pub results: Vec<[WheelResult; N_WHEELS]>,
     /// Deck pose under each wheelset at the last evaluation, `[car][wheelset]`.
@@ -139,7 +142,7 @@ impl<'a, C: WheelRail> Train<'a, C> {
         car_length: f64,
         x0: f64,
         speed: f64,
-        deck: DeckSource<'a>,
+        deck: FemDeck<'a>,
     ) -> Self {
         let n = deck.bridge.n_dofs();
         Self {
@@ -241,8 +244,6 @@ impl<C: WheelRail> SecondOrderSystem for Train<'_, C> {
             let vs = &v[c * N_DOF..(c + 1) * N_DOF];
             let ss = &s[c * ni..(c + 1) * ni];
             let sd = &mut sdot[c * ni..(c + 1) * ni];
-            let mut q = m.gravity;
-            m.add_element_forces(xs, vs, ss, &mut q, sd);
             let mut base = [[0.0; 4]; N_WHEELS];
             for k in 0..4 {
                 let pose = self.deck.pose(self.wheelset_position(c, k, t), t);
@@ -251,27 +252,19 @@ impl<C: WheelRail> SecondOrderSystem for Train<'_, C> {
                     base[wheel_index(k, side)] = rail_base(&m.track, &pose, side);
                 }
             }
-            let wss: [WheelsetState; 4] =
-                std::array::from_fn(|k| CarSystem::<C>::wheelset_state(xs, vs, k));
-            let rails: [RailState; N_WHEELS] =
-                std::array::from_fn(|w| rail_head(m, &base[w], xs, vs, w));
-            // the car's wheels together (as CarSystem), then their sums in wheel order
-            self.contact
-                .evaluate_wheels(&wss, &rails, self.speed, &mut self.results[c]);
-            for k in 0..4 {
-                let i = dof::wheelset(k);
-                for side in [Side::Left, Side::Right] {
-                    let w = wheel_index(k, side);
-                    let res = &self.results[c][w];
-                    q[i] += res.force[1];
-                    q[i + 1] += res.force[2];
-                    q[i + 2] += res.moment[0];
-                    q[i + 3] += res.moment[2];
-                    let r = dof::rail(w);
-                    q[r] = res.rail_force[0];
-                    q[r + 1] = res.rail_force[1];
-                }
-            }
+            let mut q = [0.0; N_DOF];
+            car_forces(
+                m,
+                self.contact,
+                self.speed,
+                &base,
+                xs,
+                vs,
+                ss,
+                &mut q,
+                sd,
+                &mut self.results[c],
+            );
             let ac = &mut a[c * N_DOF..(c + 1) * N_DOF];
             m.accelerations(xs, vs, &q, &base, ac);
             self.deck_reaction(c, xs, vs, t, &mut load);

@@ -129,7 +129,7 @@ impl<'c, C: WheelRail> Prepared<'c, C> {
             });
         }
         let s0 = relaxed_states(&model, &x);
-        let mut sys = CarSystem::new(&model, contact, None, speed);
+        let mut sys = CarSystem::at_rest(&model, contact, speed);
         let mut q = [0.0; N_DOF];
         let mut sd = vec![0.0; model.n_internal];
         sys.forces(0.0, &x, &[0.0; N_DOF], &s0, &mut q, &mut sd);
@@ -179,7 +179,7 @@ pub fn residual<C: WheelRail>(
 ) {
     let s = relaxed_states(model, x);
     let mut sd = vec![0.0; model.n_internal];
-    let mut sys = CarSystem::new(model, contact, None, speed);
+    let mut sys = CarSystem::at_rest(model, contact, speed);
     sys.forces(0.0, x, &[0.0; N_DOF], &s, out, &mut sd);
     for w in 0..N_WHEELS {
         let r = dof::rail(w);

@@ -2,16 +2,16 @@
 //!
 //! `M q'' = Q_gravity - sum_e F_e G_e + Q_contact(q, q', t)` for the 31 vehicle coordinates and
 //! `M_r q_r'' = F_rw - C_r (q_r' - Y_d') - K_r (q_r - Y_d)` for each rail coordinate (rail head
-//! moving with its wheel, based on the deck beneath it, [`crate::track`]). All wheels see the
-//! same deck motion (decoupled method), mapped to each rail by eq. 5 (a rolling deck moves the
-//! rails H_r above it laterally and L_r beside it vertically). The suspension is evaluated element by element; the
-//! eight wheels' contacts together ([`WheelRail::evaluate_wheels`], which lets a model overlap
-//! their independent computations), their forces then summed wheel by wheel in a fixed order;
-//! nothing is allocated.
+//! moving with its wheel, based on the deck beneath it, [`crate::track`]). Each wheelset sees the
+//! deck pose under it from a [`DeckSource`] (the decoupled deck: the same pose under every
+//! wheel), mapped to each rail by eq. 5 (a rolling deck moves the rails H_r above it laterally
+//! and L_r beside it vertically). The forces are assembled by [`car_forces`]: the suspension
+//! element by element, the eight wheels' contacts together ([`WheelRail::evaluate_wheels`],
+//! which lets a model overlap their independent computations), their forces then summed wheel by
+//! wheel in a fixed order; nothing is allocated.
 
 use super::model::{dof, wheel_index, Model, N_DOF, N_WHEELS};
-use crate::bridge::deck::DeckMotion;
-use crate::bridge::deck::DeckPose;
+use crate::bridge::deck::{AtRest, DeckSource};
 use crate::integrate::SecondOrderSystem;
 use crate::track::irregularity::TrackIrregularity;
 use crate::track::rail_base;
@@ -40,14 +40,14 @@ pub fn rail_head(model: &Model, base: &[f64; 4], x: &[f64], v: &[f64], w: usize)
     }
 }
 
-/// The vehicle on its track, driven by an optional deck motion, as a [`SecondOrderSystem`].
-pub struct CarSystem<'a, C: WheelRail> {
+/// The vehicle on its track, driven by the deck beneath it, as a [`SecondOrderSystem`].
+pub struct CarSystem<'a, C: WheelRail, D: DeckSource = AtRest> {
     /// Assembled model.
     pub model: &'a Model,
     /// Contact model.
     pub contact: &'a C,
-    /// Deck motion beneath the track (none: deck at rest).
-    pub deck: Option<&'a DeckMotion>,
+    /// Deck beneath the track.
+    pub deck: D,
     /// Track irregularity added to the rail base under each wheel at its position along the
     /// track (none: perfect track).
     pub irregularity: Option<&'a TrackIrregularity>,
@@ -64,9 +64,16 @@ pub struct CarSystem<'a, C: WheelRail> {
     pub contact_forces: [f64; N_DOF],
 }
 
-impl<'a, C: WheelRail> CarSystem<'a, C> {
-    /// The system of `model` with `contact` at `speed`, optionally on a moving deck.
-    pub fn new(model: &'a Model, contact: &'a C, deck: Option<&'a DeckMotion>, speed: f64) -> Self {
+impl<'a, C: WheelRail> CarSystem<'a, C, AtRest> {
+    /// The system of `model` with `contact` at `speed` on a deck at rest.
+    pub fn at_rest(model: &'a Model, contact: &'a C, speed: f64) -> Self {
+        Self::new(model, contact, AtRest, speed)
+    }
+}
+
+impl<'a, C: WheelRail, D: DeckSource> CarSystem<'a, C, D> {
+    /// The system of `model` with `contact` at `speed` on `deck`.
+    pub fn new(model: &'a Model, contact: &'a C, deck: D, speed: f64) -> Self {
         Self {
             model,
             contact,
@@ -93,22 +100,6 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
         let x = &self.model.wheelset_x;
         let rear = x.iter().copied().fold(f64::INFINITY, f64::min);
         self.speed * t + x[k] - rear
-    }
-
-    /// Wheelset state of wheelset `k` from `x`, `v`.
-    #[inline]
-    pub fn wheelset_state(x: &[f64], v: &[f64], k: usize) -> WheelsetState {
-        let i = dof::wheelset(k);
-        WheelsetState {
-            y: x[i],
-            z: x[i + 1],
-            phi: x[i + 2],
-            psi: x[i + 3],
-            vy: v[i],
-            vz: v[i + 1],
-            vphi: v[i + 2],
-            vpsi: v[i + 3],
-        }
     }
 
     /// Rail head state under wheel `w` (the base itself on a rigid track).
@@ -143,22 +134,18 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
         sdot: &mut [f64],
     ) {
         let m = self.model;
-        let pose = match self.deck {
-            Some(d) => {
-                let smp = d.at(t);
-                DeckPose {
-                    y: smp.y,
-                    vy: smp.vy,
-                    theta: smp.theta,
-                    vtheta: smp.vtheta,
-                    ..DeckPose::default()
+        if self.deck.uniform() {
+            let pose = self.deck.pose(0.0, t);
+            for w in 0..N_WHEELS {
+                self.base[w] = rail_base(&m.track, &pose, Side::of_wheel(w));
+            }
+        } else {
+            for k in 0..4 {
+                let pose = self.deck.pose(self.wheelset_position(t, k), t);
+                for side in [Side::Left, Side::Right] {
+                    self.base[wheel_index(k, side)] = rail_base(&m.track, &pose, side);
                 }
             }
-            None => DeckPose::default(),
-        };
-        for w in 0..N_WHEELS {
-            let side = Side::of_wheel(w);
-            self.base[w] = rail_base(&m.track, &pose, side);
         }
         if let Some(irr) = self.irregularity {
             // rail base += irregularity at the wheel's position; its rate by a central
@@ -180,35 +167,33 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
                 }
             }
         }
-        q.copy_from_slice(&m.gravity);
-        m.add_element_forces(x, v, s, q, sdot);
-        let wss: [WheelsetState; 4] = std::array::from_fn(|k| Self::wheelset_state(x, v, k));
-        let rails: [RailState; N_WHEELS] = std::array::from_fn(|w| self.rail_state(x, v, w));
-        // all wheels first (in place, no copy of the results), then their sums in wheel order
-        self.contact
-            .evaluate_wheels(&wss, &rails, self.speed, &mut self.results);
+        let (wss, rails) = car_forces(
+            m,
+            self.contact,
+            self.speed,
+            &self.base,
+            x,
+            v,
+            s,
+            q,
+            sdot,
+            &mut self.results,
+        );
+        // the contacts' share of `q` and their power, for work accounting
         let mut power = 0.0;
+        let cf = &mut self.contact_forces;
         for (k, ws) in wss.iter().enumerate() {
             let i = dof::wheelset(k);
+            cf[i..i + 4].copy_from_slice(&[0.0; 4]);
             for side in [Side::Left, Side::Right] {
                 let w = wheel_index(k, side);
                 let rail = &rails[w];
                 let r = &self.results[w];
-                q[i] += r.force[1];
-                q[i + 1] += r.force[2];
-                q[i + 2] += r.moment[0];
-                q[i + 3] += r.moment[2];
-                let r_i = dof::rail(w);
-                q[r_i] = r.rail_force[0];
-                q[r_i + 1] = r.rail_force[1];
-                let cf = &mut self.contact_forces;
-                if side == Side::Left {
-                    cf[i..i + 4].copy_from_slice(&[0.0; 4]);
-                }
                 cf[i] += r.force[1];
                 cf[i + 1] += r.force[2];
                 cf[i + 2] += r.moment[0];
                 cf[i + 3] += r.moment[2];
+                let r_i = dof::rail(w);
                 cf[r_i] = r.rail_force[0];
                 cf[r_i + 1] = r.rail_force[1];
                 power += r.force[1] * ws.vy
@@ -223,7 +208,65 @@ impl<'a, C: WheelRail> CarSystem<'a, C> {
     }
 }
 
-impl<C: WheelRail> SecondOrderSystem for CarSystem<'_, C> {
+/// One car's generalised forces (N, N m) into `q`: gravity, the suspension elements (internal
+/// rates into `sdot`) and the contacts of its eight wheels on rails based at `base`, their
+/// results into `results`, evaluated together ([`WheelRail::evaluate_wheels`]) and summed wheel
+/// by wheel in a fixed order. Returns the wheelset and rail states the contacts saw. The single
+/// car ([`CarSystem`]) and the coupled train ([`crate::vbi::Train`]) both assemble through it.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn car_forces<C: WheelRail>(
+    model: &Model,
+    contact: &C,
+    speed: f64,
+    base: &[[f64; 4]; N_WHEELS],
+    x: &[f64],
+    v: &[f64],
+    s: &[f64],
+    q: &mut [f64; N_DOF],
+    sdot: &mut [f64],
+    results: &mut [WheelResult; N_WHEELS],
+) -> ([WheelsetState; 4], [RailState; N_WHEELS]) {
+    q.copy_from_slice(&model.gravity);
+    model.add_element_forces(x, v, s, q, sdot);
+    let wss: [WheelsetState; 4] = std::array::from_fn(|k| wheelset_state(x, v, k));
+    let rails: [RailState; N_WHEELS] = std::array::from_fn(|w| rail_head(model, &base[w], x, v, w));
+    // all wheels first (in place, no copy of the results), then their sums in wheel order
+    contact.evaluate_wheels(&wss, &rails, speed, results);
+    for k in 0..4 {
+        let i = dof::wheelset(k);
+        for side in [Side::Left, Side::Right] {
+            let w = wheel_index(k, side);
+            let r = &results[w];
+            q[i] += r.force[1];
+            q[i + 1] += r.force[2];
+            q[i + 2] += r.moment[0];
+            q[i + 3] += r.moment[2];
+            let r_i = dof::rail(w);
+            q[r_i] = r.rail_force[0];
+            q[r_i + 1] = r.rail_force[1];
+        }
+    }
+    (wss, rails)
+}
+
+/// Wheelset state of wheelset `k` from one car's coordinates `x`, `v`.
+#[inline]
+pub fn wheelset_state(x: &[f64], v: &[f64], k: usize) -> WheelsetState {
+    let i = dof::wheelset(k);
+    WheelsetState {
+        y: x[i],
+        z: x[i + 1],
+        phi: x[i + 2],
+        psi: x[i + 3],
+        vy: v[i],
+        vz: v[i + 1],
+        vphi: v[i + 2],
+        vpsi: v[i + 3],
+    }
+}
+
+impl<C: WheelRail, D: DeckSource> SecondOrderSystem for CarSystem<'_, C, D> {
     fn dofs(&self) -> usize {
         N_DOF
     }
