@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fuzzing on nightly: every cargo-fuzz target of firmware_core/fuzz and generator/fuzz for a
-# bounded time each (FUZZ_SECONDS, default 45 s: 10 targets, about 7.5 minutes of fuzzing after
+# bounded time each (FUZZ_SECONDS, default 45 s: 11 targets, about 8 minutes of fuzzing after
 # the build). Prints the executions of each target; fails if any target finds a crash (panic,
 # abort, out-of-memory beyond 2 GB, or an input that takes over 10 s).
 #
