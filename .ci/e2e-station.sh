@@ -9,7 +9,11 @@
 #     no sample (no gap samples, no gap fault);
 #   * every alarm gives a CAP 1.2 alert (file and MQTT) whose required elements are present
 #     (no OASIS schema offline here: the structure is checked with Python's ElementTree);
-#   * a record lost before the server becomes the evaluator's gap fault at its first sample.
+#   * a record lost before the server becomes the evaluator's gap fault at its first sample;
+#   * an independent client (EarthScope's seedlink-client, libmseed decoding; .ci/seedlink_check.py)
+#     reads the same packets before the kill and after the restart: every record of the file
+#     once, under the same sequence numbers, its samples equal to the counts, and as many
+#     records and samples as the gateway took.
 # Usage: .ci/e2e-station.sh [GENERATOR] [SEEDLINK_FEED]  (default: target/debug/...)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,6 +28,37 @@ if ! command -v mosquitto >/dev/null 2>&1 || ! command -v mosquitto_sub >/dev/nu
   apt-get -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends mosquitto mosquitto-clients >/dev/null
 fi
 MOSQUITTO=$(command -v mosquitto || echo /usr/sbin/mosquitto)
+
+# The independent client: EarthScope's seedlink-client (Python >= 3.11) with pymseed (libmseed),
+# installed once per Python version under target/ from the wheelhouse of .ci/python.sh (the
+# package index only for a wheel missing there). Without Python >= 3.11 and pip the check is
+# skipped with a notice; under CI=true that is a failure.
+SLC_PKGS=(seedlink-client==0.2.0 pymseed==1.0.1 cffi==2.1.1 pycparser==3.12 orjson==3.13.0)
+slc_setup() {
+  local py
+  for py in python3 python3.13 python3.12 python3.11; do
+    command -v "$py" >/dev/null 2>&1 || continue
+    SLC_PY=$("$py" -c 'import sys; assert sys.version_info >= (3, 11); print(sys.executable)' 2>/dev/null) && break
+  done
+  [ -n "$SLC_PY" ] || { SLC_WHY="no Python >= 3.11"; return 1; }
+  SLC_DIR=target/ci-seedlink-client-$("$SLC_PY" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+  PYTHONPATH="$SLC_DIR" "$SLC_PY" -c 'import pymseed, seedlink_client as s; assert s.__version__ == "0.2.0"' 2>/dev/null && return 0
+  "$SLC_PY" -m pip --version >/dev/null 2>&1 || { SLC_WHY="$SLC_PY has no pip"; return 1; }
+  rm -rf "$SLC_DIR"
+  local house="${XDG_CACHE_HOME:-$HOME/.cache}/derailment-python-ci"
+  local pip=(env PIP_ROOT_USER_ACTION=ignore "$SLC_PY" -m pip --disable-pip-version-check -q)
+  "${pip[@]}" install --no-index --find-links "$house" --target "$SLC_DIR" "${SLC_PKGS[@]}" 2>/dev/null && return 0
+  "${pip[@]}" wheel -w "$house" "${SLC_PKGS[@]}" >&2 \
+    && "${pip[@]}" install --no-index --find-links "$house" --target "$SLC_DIR" "${SLC_PKGS[@]}" >&2 \
+    || { SLC_WHY="seedlink-client could not be installed"; return 1; }
+}
+SLC_PY= SLC_DONE=
+if ! slc_setup; then
+  [ "${CI:-}" = true ] && { echo "e2e-station: FAIL: $SLC_WHY: the independent SeedLink client cannot run" >&2; exit 1; }
+  echo "e2e-station: NOTICE: $SLC_WHY: the independent SeedLink client check is skipped" >&2
+  SLC_PY=
+fi
+slc() { PYTHONPATH="$SLC_DIR" "$SLC_PY" .ci/seedlink_check.py "$@"; }
 
 W=$(mktemp -d)
 PIDS=()
@@ -71,16 +106,26 @@ cap_lines() { grep -vc ' 5$' "$W/mqtt-cap.raw" || true; }
 serve() { "$FEED" serve "$W/station.mseed" --port "$SL" --journal "$W/journal" --speed 10 >> "$W/feed.out" 2>> "$W/feed.err" & FEEDPID=$!; PIDS+=($FEEDPID); }
 serve
 wait_for "the server's first records" grep -q ready "$W/feed.out"
+# the independent client reads the server live until it is killed
+if [ -n "$SLC_PY" ]; then
+  slc collect "127.0.0.1:$SL" XX_BR01 00HN1.D,00HN2.D "$W/slc-live.jsonl" --until-closed 2> "$W/slc-live.err" & SLCLIVE=$!; PIDS+=($SLCLIVE)
+fi
 "$G" listen --server "127.0.0.1:$SL" --stream XX.BR01.00.HN1,HN2@0,90 --bridge b1:2.9:30 --mode ground \
   --rate 100 --heartbeat-s 1 --out "$W/listen.jsonl" --mqtt "127.0.0.1:$MQ" --mqtt-prefix e2e \
   --cap-dir "$W/cap" --cap-sender e2e-gateway --cap-status test 2> "$W/listen.err" & LPID=$!; PIDS+=($LPID)
 # kill the server half way through the records, start it again on its journal
 pushed() { local p; p=$(cat "$W/journal/pushed" 2>/dev/null || true); [ "${p:-0}" -ge $((RECORDS / 2)) ]; }
+[ -z "$SLC_PY" ] || wait_for "the independent client's first packet" test -s "$W/slc-live.jsonl"
 wait_for "half the records pushed" pushed
 kill -9 "$FEEDPID"
 wait "$FEEDPID" 2>/dev/null || true
 sleep 1
 serve
+# and reads the restarted server from its first record until it has every record of the file
+if [ -n "$SLC_PY" ]; then
+  wait_for "the restarted server" bash -c "exec 3<>/dev/tcp/127.0.0.1/$SL" 2>/dev/null
+  slc collect "127.0.0.1:$SL" XX_BR01 00HN1.D,00HN2.D "$W/slc-full.jsonl" --expect "$W/station.mseed" 2> "$W/slc-full.err" & SLCFULL=$!; PIDS+=($SLCFULL)
+fi
 wait_for "the last record" grep -q done "$W/feed.out"
 wait_for "$N messages from the gateway" bash -c "[ \$(wc -l < '$W/listen.jsonl') -ge $N ]"
 wait_for "$N messages on MQTT" test_count mqtt_lines "$N"
@@ -89,6 +134,7 @@ kill -TERM "$LPID"
 wait "$LPID" || fail "listen exited with status $?: $(cat "$W/listen.err")"
 grep -q 'reconnected to' "$W/listen.err" || fail "no reconnection reported: $(cat "$W/listen.err")"
 grep -q ' 0 gap samples' "$W/listen.err" || fail "samples lost: $(cat "$W/listen.err")"
+grep -q ' 0 repeated samples dropped' "$W/listen.err" || fail "samples sent twice: $(cat "$W/listen.err")"
 
 jq -c . "$W/replay.jsonl" > "$W/want.txt"
 jq -c .message "$W/listen.jsonl" > "$W/got-file.txt"
@@ -96,6 +142,18 @@ grep -v '^probe$' "$W/mqtt.raw" | jq -c .message > "$W/got-mqtt.txt"
 diff "$W/want.txt" "$W/got-file.txt" > /dev/null || { diff "$W/want.txt" "$W/got-file.txt" | head; fail "file messages differ from replay"; }
 diff "$W/want.txt" "$W/got-mqtt.txt" > /dev/null || { diff "$W/want.txt" "$W/got-mqtt.txt" | head; fail "MQTT messages differ from replay"; }
 grep -q '"type":"fault"' "$W/got-mqtt.txt" && grep '"type":"fault"' "$W/got-mqtt.txt" | grep -q '"gap"' && fail "a gap fault after the restart"
+
+# the independent client read the same packets as the gateway, and the samples of the counts
+if [ -n "$SLC_PY" ]; then
+  wait "$SLCLIVE" || fail "seedlink-client before the kill: $(cat "$W/slc-live.err")"
+  wait "$SLCFULL" || fail "seedlink-client after the restart: $(cat "$W/slc-full.err")"
+  START_US=$(jq -rs 'map(select(.type == "time_base"))[0].utc_us' "$W/replay.jsonl")
+  SLC_SAYS=$(slc compare --live "$W/slc-live.jsonl" --full "$W/slc-full.jsonl" --mseed "$W/station.mseed" \
+    --counts "$W/counts.txt" --channels XX.BR01.00.HN1,XX.BR01.00.HN2 --start-utc-us "$START_US" \
+    --gateway-err "$W/listen.err" --gateway-jsonl "$W/listen.jsonl") || fail "seedlink-client and the gateway differ"
+  echo "$SLC_SAYS"
+  SLC_DONE="; seedlink-client read the same packets"
+fi
 
 # CAP 1.2: one alert per alarm, required elements in order, dateTime with a numeric offset
 CAPS=$(ls "$W/cap" | wc -l)
@@ -146,4 +204,4 @@ wait_for "the gap fault at $SKIPPED" gap_at
 kill -TERM "$GPID"
 wait "$GPID" || fail "listen (gap run) exited with status $?: $(cat "$W/gap.err")"
 grep -Eq ' [1-9][0-9]* gap samples' "$W/gap.err" || fail "no gap samples counted: $(cat "$W/gap.err")"
-echo "e2e-station: $N messages ($ALARMS alarms) equal to replay on MQTT and in the file through a server restart; $CAPS CAP alerts; a lost record is a gap fault"
+echo "e2e-station: $N messages ($ALARMS alarms) equal to replay on MQTT and in the file through a server restart; $CAPS CAP alerts; a lost record is a gap fault${SLC_DONE:-}"

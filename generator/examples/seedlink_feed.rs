@@ -9,7 +9,9 @@
 //!     the records in the order their last sample was taken, at X times real time; the number
 //!     pushed is kept in DIR/pushed, so a server killed and started again carries on where it
 //!     stopped (with the sequence numbers its journal recovers), as a station's own buffer
-//!     would. --skip-record K never pushes record K (a record lost before the server).
+//!     would; a record the journal holds is never pushed again, even when the server was
+//!     killed between the push and the count. --skip-record K never pushes record K (a
+//!     record lost before the server).
 //! ```
 //!
 //! Prints `ready` once every channel has a record on the server and `done` after the last.
@@ -19,7 +21,8 @@ use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
 use generator::records::mseed;
-use seedlink_rs_server::{SeedLinkServer, ServerConfig, SyncPolicy};
+use seedlink_rs_server::{LocalConnector, SeedLinkServer, ServerConfig, SyncPolicy};
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
 
 #[derive(Parser)]
 struct Cli {
@@ -137,6 +140,39 @@ fn records(files: &[PathBuf]) -> Vec<Rec> {
     out
 }
 
+/// The payloads the server holds (recovered from its journal): an in-process SeedLink 3
+/// FETCH of every station, which the server answers with its whole ring and then closes.
+async fn held(conn: &LocalConnector, stations: &[(&str, &str)]) -> Vec<Vec<u8>> {
+    let mut io = conn.connect();
+    let mut cmds = String::new();
+    for (net, sta) in stations {
+        cmds += &format!("STATION {sta} {net}\r\n");
+    }
+    cmds += "FETCH\r\n";
+    let mut buf = Vec::new();
+    if let Err(e) = async {
+        io.write_all(cmds.as_bytes()).await?;
+        io.read_to_end(&mut buf).await
+    }
+    .await
+    {
+        fail(format!("reading the recovered records: {e}"));
+    }
+    let mut body = &buf[..];
+    for _ in stations {
+        body = body
+            .strip_prefix(b"OK\r\n")
+            .unwrap_or_else(|| fail("the server refused a station of the recovery".into()));
+    }
+    if body.len() % 520 != 0 {
+        fail(format!(
+            "recovery: {} bytes are no whole SeedLink 3 frames",
+            body.len()
+        ));
+    }
+    body.chunks(520).map(|f| f[8..].to_vec()).collect()
+}
+
 async fn serve(files: &[PathBuf], port: u16, journal: &Path, speed: f64, skip: Option<usize>) {
     let recs = records(files);
     std::fs::create_dir_all(journal)
@@ -155,7 +191,26 @@ async fn serve(files: &[PathBuf], port: u16, journal: &Path, speed: f64, skip: O
         .await
         .unwrap_or_else(|e| fail(format!("cannot serve on port {port}: {e}")));
     let store = server.store().clone();
+    let conn = server.local_connector();
     tokio::spawn(server.run());
+    // a record pushed (and journaled) just before a kill may miss its count in `pushed`
+    let mut stations: Vec<(&str, &str)> = recs
+        .iter()
+        .map(|r| (r.net.as_str(), r.sta.as_str()))
+        .collect();
+    stations.sort();
+    stations.dedup();
+    let recovered = held(&conn, &stations).await;
+    let pushed = recs
+        .iter()
+        .rposition(|r| recovered.contains(&r.bytes))
+        .map_or(pushed, |k| pushed.max(k + 1));
+    if !recovered.is_empty() {
+        eprintln!(
+            "seedlink_feed: {} records recovered from the journal, carrying on at record {pushed}",
+            recovered.len()
+        );
+    }
     let mut channels: Vec<&str> = recs.iter().map(|r| r.channel.as_str()).collect();
     channels.sort();
     channels.dedup();
