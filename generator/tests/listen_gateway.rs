@@ -415,3 +415,112 @@ fn bad_stream_and_bridge_specifications_are_refused_with_the_option() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+/// The samples of each station's summary line: (evaluated, gap, repeated).
+fn station_summary(err: &str, key: &str) -> (u64, u64, u64) {
+    let line = err
+        .lines()
+        .find(|l| l.starts_with(&format!("listen: {key}: ")))
+        .unwrap_or_else(|| panic!("no summary of {key}: {err}"));
+    let num = |after: &str| -> u64 {
+        line.split(after)
+            .next()
+            .unwrap()
+            .rsplit(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    (
+        num(" samples evaluated"),
+        num(" gap samples"),
+        num(" repeated samples dropped"),
+    )
+}
+
+/// Whether `out` holds a heartbeat of `station` at sample `at` or later.
+fn heartbeat_at(out: &Path, station: &str, at: u64) -> bool {
+    std::fs::read_to_string(out).is_ok_and(|s| {
+        s.lines().any(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+            v["station"] == station
+                && v["message"]["type"] == "heartbeat"
+                && v["message"]["sample"].as_u64().is_some_and(|s| s >= at)
+        })
+    })
+}
+
+fn wait_heartbeat(out: &Path, station: &str, at: u64) {
+    let t = Instant::now();
+    while !heartbeat_at(out, station, at) {
+        assert!(
+            t.elapsed() < Duration::from_secs(120),
+            "no heartbeat of {station} at sample {at} in {}",
+            out.display()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn two_stations_resume_over_a_server_restart_without_a_lost_or_repeated_sample() {
+    // seedlink-rs-server keeps one resume point per connection, the last DATA it was sent:
+    // BR02 (listed last) falls silent while BR01 goes on, so BR02's last packet is older
+    // than BR01's when the server goes down
+    let n = 6000;
+    let a = station_records("BR01", &noise(n, 0), &noise(n, 7), 100.0);
+    let b = station_records("BR02", &noise(n, 3), &noise(n, 11), 100.0);
+    let (a1, a2) = a.split_at(a.len() / 2);
+    let (b1, b2) = b.split_at(b.len() / 2);
+    assert!(
+        a1.len() >= 2 && b1.len() >= 2,
+        "{} and {} records",
+        a.len(),
+        b.len()
+    );
+    let d = tmp("stations");
+    let journal = d.join("journal");
+    let server = Server::start("127.0.0.1:0", &journal);
+    let addr = server.addr.clone();
+    server.push(b1);
+    server.push(a1);
+    let out = d.join("listen.jsonl");
+    let child = listen(
+        &[
+            "--server",
+            &addr,
+            "--stream",
+            "XX.BR01.00.HN1,HN2@0,90",
+            "--stream",
+            "XX.BR02.00.HN1,HN2@0,90",
+            "--bridge",
+            "b1:2.9:30",
+            "--rate",
+            "100",
+            "--heartbeat-s",
+            "1",
+        ],
+        &out,
+    );
+    // BR01's records after BR02's last have reached the gateway
+    wait_heartbeat(&out, "XX.BR01", 99);
+    server.stop();
+    let server = Server::start(&addr, &journal);
+    server.push(b2);
+    server.push(a2);
+    let last = n as u64 - 1;
+    wait_heartbeat(&out, "XX.BR01", last);
+    wait_heartbeat(&out, "XX.BR02", last);
+    let (ok, err) = stop(child);
+    server.stop();
+    assert!(ok, "{err}");
+    assert!(err.contains("reconnected to"), "{err}");
+    for key in ["XX.BR01", "XX.BR02"] {
+        assert_eq!(
+            station_summary(&err, key),
+            (n as u64, 0, 0),
+            "{key}: every sample once, none lost, none repeated: {err}"
+        );
+    }
+}

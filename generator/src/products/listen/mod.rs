@@ -18,9 +18,10 @@
 //! device's: no heartbeat within two periods is a fault, never "safe".
 //!
 //! **Connection**: a dropped connection is re-opened with backoff (reported on stderr) and
-//! resumes each station at the last sequence number received (`DATA seq`); the samples a
-//! server sends again are dropped by index, those it lost leave a gap, which the evaluators
-//! see as the `GAP` fault. An unreachable server is retried with the same backoff. Before the
+//! resumes each station at the last sequence number received (`DATA seq`; the stations in
+//! the order their last packets arrived, for a server with one resume point per connection);
+//! the samples a server sends again are dropped by index, those it lost leave a gap, which
+//! the evaluators see as the `GAP` fault. An unreachable server is retried with the same backoff. Before the
 //! first subscription the server's stream list (`INFO STREAMS`) must hold every configured
 //! channel: an unknown stream is refused, it would only ever be silence.
 //!

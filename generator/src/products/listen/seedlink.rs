@@ -47,12 +47,23 @@ pub(super) fn listed_streams(xml: &str) -> Vec<String> {
     out
 }
 
+/// Where each station resumes: the sequence number of its last packet and that packet's
+/// place in the arrival order of this gateway.
+type Resume = HashMap<String, (SequenceNumber, u64)>;
+
 /// Connects, checks the streams (first connection), subscribes each station (resuming at
 /// its sequence number) and starts the stream.
+///
+/// The stations are subscribed in the order their last packets arrived, the most recent
+/// last. A server that keeps one resume point per connection (the last `DATA` it was
+/// sent, as seedlink-rs-server does) then resumes after the last packet received: one
+/// connection delivers in sequence order, so no station has a packet before that point it
+/// did not receive, and none receives one again. A server that keeps one per station (as
+/// the protocol has it) is not affected by the order.
 async fn open(
     cfg: &ListenConfig,
     streams: &[StreamSpec],
-    resume: &HashMap<String, SequenceNumber>,
+    resume: &Resume,
     check: bool,
 ) -> Result<SeedLinkClient, Result<ClientError, ListenError>> {
     let ccfg = ClientConfig {
@@ -87,7 +98,9 @@ async fn open(
             }
         }
     }
-    for s in streams {
+    let mut order: Vec<&StreamSpec> = streams.iter().collect();
+    order.sort_by_key(|s| resume.get(&s.key()).map(|&(_, at)| at));
+    for s in order {
         let refused = |e: ClientError| match e {
             ClientError::ServerError(reason) => Err(ListenError::Refused {
                 server: cfg.server.clone(),
@@ -102,7 +115,7 @@ async fn open(
             c.select(&pattern).await.map_err(refused)?;
         }
         match resume.get(&s.key()) {
-            Some(&seq) => c.data_from(seq).await.map_err(refused)?,
+            Some(&(seq, _)) => c.data_from(seq).await.map_err(refused)?,
             None => c.data().await.map_err(refused)?,
         }
     }
@@ -175,7 +188,7 @@ pub(super) async fn serve(
         .collect();
     let streams: Vec<StreamSpec> = stations.iter().map(|s| s.spec().clone()).collect();
     let mut summary = Summary::default();
-    let mut resume: HashMap<String, SequenceNumber> = HashMap::new();
+    let mut resume = Resume::new();
     let (initial, max) = cfg.backoff;
     let mut backoff = initial;
     let mut connections = 0u64;
@@ -207,7 +220,7 @@ pub(super) async fn serve(
             let at: Vec<String> = streams
                 .iter()
                 .map(|s| match resume.get(&s.key()) {
-                    Some(q) => format!("{} after packet {}", s.key(), q.value()),
+                    Some((q, _)) => format!("{} after packet {}", s.key(), q.value()),
                     None => format!("{} from the start", s.key()),
                 })
                 .collect();
@@ -246,7 +259,10 @@ pub(super) async fn serve(
             summary.packets += 1;
             out.clear();
             if let Some(k) = frame.station_key() {
-                resume.insert(format!("{}.{}", k.network, k.station), frame.sequence());
+                resume.insert(
+                    format!("{}.{}", k.network, k.station),
+                    (frame.sequence(), summary.packets),
+                );
             }
             match handle(&frame, &mut stations, &index, &mut out) {
                 Handled::Messages => {
