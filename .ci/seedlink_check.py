@@ -61,7 +61,10 @@ def collect(a):
     host, _, port = a.server.rpartition(":")
     want = set(file_records(a.expect)) if a.expect else None
     sl = SeedLink(host, int(port), timeout=10, protocol=Protocol.V3, idle_timeout=20)
-    sl.connect()
+    try:
+        sl.connect()
+    except SeedLinkError as e:
+        sys.exit(f"seedlink_check: cannot connect to {a.server}: {e}")
     sl.add_stream(a.station, a.select.split(","))
     n = 0
     with open(a.out, "w") as out:
