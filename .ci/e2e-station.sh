@@ -6,7 +6,7 @@
 #   * the messages on MQTT and in the gateway's file equal `generator replay --json` of the
 #     same records line for line, through a server killed (SIGKILL) mid-stream and started
 #     again on its journal: the gateway reconnects, resumes at its sequence number and loses
-#     no sample (no gap samples, no gap fault);
+#     no sample and gets none twice (no gap samples, no gap fault, no repeated samples);
 #   * every alarm gives a CAP 1.2 alert (file and MQTT) whose required elements are present
 #     (no OASIS schema offline here: the structure is checked with Python's ElementTree);
 #   * a record lost before the server becomes the evaluator's gap fault at its first sample;
