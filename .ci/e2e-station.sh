@@ -58,7 +58,7 @@ if ! slc_setup; then
   echo "e2e-station: NOTICE: $SLC_WHY: the independent SeedLink client check is skipped" >&2
   SLC_PY=
 fi
-slc() { PYTHONPATH="$SLC_DIR" "$SLC_PY" .ci/seedlink_check.py "$@"; }
+slc() { PYTHONDONTWRITEBYTECODE=1 PYTHONPATH="$SLC_DIR" "$SLC_PY" .ci/seedlink_check.py "$@"; }
 
 W=$(mktemp -d)
 PIDS=()
