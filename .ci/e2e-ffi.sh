@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End to end through the C ABI: regenerates the C header (fails if the committed one is stale),
 # builds the static library, compiles the C example with gcc against it, runs a record through
-# it and checks that its frame stream is byte-identical to `generator replay`'s.
+# it and checks that its frame stream is byte-identical to `generator device replay`'s.
 #   bash .ci/e2e-ffi.sh
 # Uses the baked tables/derailment_fragility.drft when it exists, otherwise a TEST table with
 # invented values (firmware_ffi example `test_table`), said so in the output.
@@ -42,12 +42,12 @@ fi
 
 gen=target/release/generator
 for mode in deck ground; do
-  echo "--- $record, $mode mode, bridge 2.9 Hz, 100 Hz: generator replay vs C example"
-  "$gen" replay "$record" --pga 4 --bridge-freq 2.9 --mode "$mode" --table "$table" \
+  echo "--- $record, $mode mode, bridge 2.9 Hz, 100 Hz: generator device replay vs C example"
+  "$gen" device replay "$record" --pga 4 --bridge-freq 2.9 --mode "$mode" --table "$table" \
     --frames "$out/host_$mode.bin" --counts "$out/counts_$mode.txt"
   "$out/replay_c" "$table" "$out/counts_$mode.txt" "$out/c_$mode.bin" "$mode" 2.9
   cmp "$out/host_$mode.bin" "$out/c_$mode.bin"
-  "$gen" decode "$out/c_$mode.bin" --rate 100 >"$out/c_$mode.jsonl"
+  "$gen" device decode "$out/c_$mode.bin" --rate 100 >"$out/c_$mode.jsonl"
   echo "frame streams identical ($(wc -c <"$out/c_$mode.bin") bytes, $(wc -l <"$out/c_$mode.jsonl") messages)"
 done
 echo "e2e-ffi: ok"

@@ -2,7 +2,7 @@
 # The Cortex-M4F example end to end: builds firmware_core/m4-example with the built-in table and
 # a record's sensor counts embedded, reports its flash and RAM (arm-none-eabi-size), runs it on
 # QEMU's mps2-an386 with semihosting, and checks that its frame stream (alarm timeline) is
-# byte-identical to the host's `generator replay`. Prints the executed instructions per sample
+# byte-identical to the host's `generator device replay`. Prints the executed instructions per sample
 # on the emulated M4 for 1, 4 and 16 bridges (ground mode), and the host's (callgrind) if
 # valgrind is installed.
 #   bash .ci/e2e-m4.sh
@@ -41,7 +41,7 @@ else
 fi
 
 echo "--- host: $record, ground mode, bridge 2.9 Hz, 100 Hz"
-"$gen" replay "$record" --pga 4 --bridge-freq 2.9 --mode ground --table "$table" \
+"$gen" device replay "$record" --pga 4 --bridge-freq 2.9 --mode ground --table "$table" \
   --counts "$out/m4_counts.txt" --frames "$out/m4_host.bin"
 
 echo "--- Cortex-M4F example: size of the application alone (no instruction-count code)"

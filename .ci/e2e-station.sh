@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # A station end to end on 127.0.0.1: a FEMA pair (both horizontal components, scaled to counts
-# by `generator replay --counts`) written as miniSEED, served by a real SeedLink server
-# (seedlink-rs-server, the `seedlink_feed` example) at 10 times real time, `generator listen`
+# by `generator device replay --counts`) written as miniSEED, served by a real SeedLink server
+# (seedlink-rs-server, the `seedlink_feed` example) at 10 times real time, `generator device listen`
 # publishing to Debian's mosquitto broker, `mosquitto_sub` subscribed. Checks:
-#   * the messages on MQTT and in the gateway's file equal `generator replay --json` of the
+#   * the messages on MQTT and in the gateway's file equal `generator device replay --json` of the
 #     same records line for line, through a server killed (SIGKILL) mid-stream and started
 #     again on its journal: the gateway reconnects, resumes at its sequence number and loses
 #     no sample (no gap samples, no gap fault);
@@ -48,8 +48,8 @@ SL=$(free_port); MQ=$(free_port)
 START=2027-01-15T08:00:00Z
 # ground sensor, bridge at 2.9 Hz whose transverse axis is 30 degrees from the record's first
 # component, 8 m/s2 PGA: caution and stop alarms
-"$G" replay "$REC" --second-component pair --azimuth 30 --mode ground --bridge-freq 2.9 --pga 8 \
-  --rate 100 --heartbeat-s 1 --start-utc "$START" --json --counts "$W/counts.txt" > "$W/replay.jsonl" 2>/dev/null
+"$G" device replay "$REC" --second-component pair --azimuth 30 --mode ground --bridge-freq 2.9 --pga 8 \
+  --rate 100 --heartbeat 1 --start-utc "$START" --json --counts "$W/counts.txt" > "$W/replay.jsonl" 2>/dev/null
 N=$(wc -l < "$W/replay.jsonl")
 ALARMS=$(grep -c '"type":"alarm"' "$W/replay.jsonl" || true)
 [ "$ALARMS" -ge 2 ] || fail "the replay has $ALARMS alarms, expected caution and stop"
@@ -71,8 +71,8 @@ cap_lines() { grep -vc ' 5$' "$W/mqtt-cap.raw" || true; }
 serve() { "$FEED" serve "$W/station.mseed" --port "$SL" --journal "$W/journal" --speed 10 >> "$W/feed.out" 2>> "$W/feed.err" & FEEDPID=$!; PIDS+=($FEEDPID); }
 serve
 wait_for "the server's first records" grep -q ready "$W/feed.out"
-"$G" listen --server "127.0.0.1:$SL" --stream XX.BR01.00.HN1,HN2@0,90 --bridge b1:2.9:30 --mode ground \
-  --rate 100 --heartbeat-s 1 --out "$W/listen.jsonl" --mqtt "127.0.0.1:$MQ" --mqtt-prefix e2e \
+"$G" device listen --server "127.0.0.1:$SL" --stream XX.BR01.00.HN1,HN2@0,90 --bridge b1:2.9:30 --mode ground \
+  --rate 100 --heartbeat 1 --messages "$W/listen.jsonl" --mqtt "127.0.0.1:$MQ" --mqtt-prefix e2e \
   --cap-dir "$W/cap" --cap-sender e2e-gateway --cap-status test 2> "$W/listen.err" & LPID=$!; PIDS+=($LPID)
 # kill the server half way through the records, start it again on its journal
 pushed() { local p; p=$(cat "$W/journal/pushed" 2>/dev/null || true); [ "${p:-0}" -ge $((RECORDS / 2)) ]; }
@@ -137,8 +137,8 @@ EOF
 SL2=$(free_port)
 "$FEED" serve "$W/station.mseed" --port "$SL2" --journal "$W/journal-gap" --speed 50 --skip-record 6 > "$W/feed-gap.out" 2>&1 & PIDS+=($!)
 wait_for "the gap server's first records" grep -q ready "$W/feed-gap.out"
-"$G" listen --server "127.0.0.1:$SL2" --stream XX.BR01.00.HN1,HN2@0,90 --bridge b1:2.9:30 --mode ground \
-  --rate 100 --heartbeat-s 1 --out "$W/gap.jsonl" 2> "$W/gap.err" & GPID=$!; PIDS+=($GPID)
+"$G" device listen --server "127.0.0.1:$SL2" --stream XX.BR01.00.HN1,HN2@0,90 --bridge b1:2.9:30 --mode ground \
+  --rate 100 --heartbeat 1 --messages "$W/gap.jsonl" 2> "$W/gap.err" & GPID=$!; PIDS+=($GPID)
 wait_for "the gap server's last record" grep -q done "$W/feed-gap.out"
 SKIPPED=$(awk '/^skipped/ {print $3}' "$W/feed-gap.out")
 gap_at() { jq -r 'select(.message.type == "fault" and (.message.raised | index("gap"))) | .message.utc' "$W/gap.jsonl" | grep -qx "$SKIPPED"; }

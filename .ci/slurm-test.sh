@@ -113,7 +113,7 @@ cd "$D/work"
 export GENERATOR="$GEN" CAMPAIGN_OUT="$D/work/out" CAMPAIGN_ARGS="$ARGS" MERGE_OUT="$D/work/out/merged"
 echo "--- single process"
 # shellcheck disable=SC2086
-"$GEN" campaign $ARGS --no-progress --out "$D/work/single" >/dev/null
+"$GEN" campaign run $ARGS --no-progress --out "$D/work/single" >/dev/null
 
 echo "--- 4-task array + dependent merge"
 array=$(sbatch --parsable --array=0-3 "$repo/scripts/campaign.sbatch")

@@ -6,7 +6,7 @@
 # Environment (all optional):
 #   GENERATOR      path of the generator binary           (default: target/release/generator)
 #   CAMPAIGN_OUT   folder that receives shard-K/ folders  (default: campaign-out)
-#   CAMPAIGN_ARGS  extra arguments for `generator campaign` (e.g. "--records ../shared/records/fema-p695-far-field")
+#   CAMPAIGN_ARGS  extra arguments for `generator campaign run` (e.g. "--records ../shared/records/fema-p695-far-field")
 #
 # Each task writes its checkpoint, log and settings to $CAMPAIGN_OUT/shard-K/. A task that is
 # killed or fails can be resubmitted alone (sbatch --array=K ...): it resumes from its
@@ -28,7 +28,7 @@ mkdir -p "$SHARD_DIR"
 
 echo "shard $K/$N on $(hostname) with ${SLURM_CPUS_PER_TASK:-1} cpus"
 # shellcheck disable=SC2086  # CAMPAIGN_ARGS is a list of words on purpose
-exec "$GENERATOR" campaign $CAMPAIGN_ARGS \
+exec "$GENERATOR" campaign run $CAMPAIGN_ARGS \
   --shard "$K/$N" \
   --threads "${SLURM_CPUS_PER_TASK:-1}" \
   --no-progress \

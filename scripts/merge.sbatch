@@ -13,4 +13,4 @@ set -euo pipefail
 GENERATOR=${GENERATOR:-target/release/generator}
 CAMPAIGN_OUT=${CAMPAIGN_OUT:-campaign-out}
 MERGE_OUT=${MERGE_OUT:-$CAMPAIGN_OUT/merged}
-exec "$GENERATOR" merge --out "$MERGE_OUT" "$CAMPAIGN_OUT"/shard-*
+exec "$GENERATOR" campaign merge --out "$MERGE_OUT" "$CAMPAIGN_OUT"/shard-*

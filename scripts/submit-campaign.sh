@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Submit a sharded campaign and its merge to Slurm.
 #
-#   scripts/submit-campaign.sh N [extra generator campaign arguments...]
+#   scripts/submit-campaign.sh N [extra generator campaign run arguments...]
 #
 # Prints the array job id and the merge job id. Build the binary first:
 #   cargo build --release -p generator

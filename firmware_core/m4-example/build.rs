@@ -4,7 +4,7 @@
 //!   else a TEST table with invented values (`Table::invented_sloped`, as `firmware_ffi`'s
 //!   `test_table` example) — the binary prints which (`M4_TABLE_KIND`).
 //! * `signal.bin`: little-endian i32 sensor counts (1e-4 m/s² per count, 100 Hz) from
-//!   `$M4_SIGNAL` (one integer per line, as `generator replay --counts` writes), else a
+//!   `$M4_SIGNAL` (one integer per line, as `generator device replay --counts` writes), else a
 //!   deterministic synthetic signal (three sines under a growing envelope, then a ±1 count tail).
 use std::path::{Path, PathBuf};
 

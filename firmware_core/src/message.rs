@@ -24,7 +24,7 @@
 //! version-2 decoder refuses the two new variants as undecodable frames and reads the rest.
 //! A receiver that relies on UTC times or heartbeats requires a `TimeBase` whose `version` is
 //! the one it implements, and treats a stream that declares another version as not
-//! understood (`generator decode` reports it as an error line).
+//! understood (`generator device decode` reports it as an error line).
 //!
 //! # Receiver rule for heartbeats
 //!
@@ -36,7 +36,7 @@
 //! round's last frame can trail its sample by up to one drain interval), while a unit that
 //! stopped is declared within two periods. A heartbeat whose `dropped` count rose since the
 //! previous one means messages were lost: not safe until the state is known again (the
-//! heartbeat itself carries the level and the faults). `generator decode --max-silence`
+//! heartbeat itself carries the level and the faults). `generator device decode --max-silence`
 //! checks a recorded stream against this rule in the stream's own time.
 
 use serde::{Deserialize, Serialize};

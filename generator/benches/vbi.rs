@@ -7,7 +7,7 @@
 //! * `newmark_step_60_spans`: one Newmark step of the bridge alone.
 //! * `lowest_lateral_60_spans`: the subspace iteration for the lowest lateral mode.
 //!
-//! Run: `cargo bench -p generator --bench vbi`. The whole 20 s check is `generator vbi-check`
+//! Run: `cargo bench -p generator --bench vbi`. The whole 20 s check is `generator bridge vbi-check`
 //! (its summary prints the wall time of each coupled run).
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]

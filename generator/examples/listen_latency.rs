@@ -1,4 +1,4 @@
-//! Latency and load of `generator listen`: N stations of two channels at 200 sps streaming in
+//! Latency and load of `generator device listen`: N stations of two channels at 200 sps streaming in
 //! real time from a SeedLink server (seedlink-rs-server, in this process, 127.0.0.1), one
 //! bridge per station, heartbeats every second, messages to a file.
 //!

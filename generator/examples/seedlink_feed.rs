@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! seedlink_feed write COUNTS --id NET.STA.LOC.CH1[,CH2] --rate HZ --start-utc T --out F.mseed
-//!     counts (one integer, or `c1,c2`, per line: `generator replay --counts`) as 512-byte
+//!     counts (one integer, or `c1,c2`, per line: `generator device replay --counts`) as 512-byte
 //!     miniSEED 2 Steim2 records, as many samples per record as fit
 //! seedlink_feed serve F.mseed... --port P --journal DIR [--speed X] [--skip-record K]
 //!     a SeedLink server (seedlink-rs-server) on 127.0.0.1:P, journaled in DIR, that receives

@@ -95,7 +95,7 @@ class FragilityTable:
     def wheel_lift_m(self) -> float: ...
 
 class Config:
-    """Evaluator configuration; the defaults are those of `generator replay`."""
+    """Evaluator configuration; the defaults are those of `generator device replay`."""
 
     bridge_freq: float
     mode: str
@@ -130,7 +130,7 @@ class Config:
         offset_tau_s: float = ...,
         fault_hold_s: Optional[float] = None,
     ) -> None:
-        """Defaults: those of `generator replay` (firmware_core's; `generator replay --help`
+        """Defaults: those of `generator device replay` (firmware_core's; `generator device replay --help`
         lists them); saturation_counts defaults to full_scale_counts, fault_hold_s to quiet_s."""
 
 class Evaluator:

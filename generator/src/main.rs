@@ -1,10 +1,8 @@
 //! `generator` command-line entry point: parses, runs, prints the error chain.
 use std::process::ExitCode;
 
-use clap::Parser;
-
 fn main() -> ExitCode {
-    let cli = generator::cli::Cli::parse();
+    let cli = generator::cli::Cli::parse_args(std::env::args_os());
     match cli.run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -75,7 +75,7 @@ fn a_time_step_of_a_million_seconds_is_refused_before_any_resample() {
     let f = write(&d, "slow.AT2", &at2("3", "1e6", "0.1 0.2 0.05"));
     refused(&["ims", &f], &["slow.AT2:4", "bad time step 1000000 s"]);
     refused(
-        &["replay", &f, "--bridge-freq", "2.9"],
+        &["device", "replay", &f, "--bridge-freq", "2.9"],
         &["slow.AT2:4", "bad time step"],
     );
     // the same in the other readers: a two-column file, K-NET (1e-6 Hz), JMA (1e-6 Hz)
@@ -162,7 +162,7 @@ fn ims_refuses_an_absurd_bridge_frequency_and_pga() {
 
 #[test]
 fn replay_bounds_are_checked_before_the_signal_is_built() {
-    let base = ["replay", "suite:1", "--bridge-freq", "2.9"];
+    let base = ["device", "replay", "suite:1", "--bridge-freq", "2.9"];
     let with = |extra: &[&'static str]| -> Vec<&'static str> {
         base.iter().copied().chain(extra.iter().copied()).collect()
     };
@@ -176,11 +176,11 @@ fn replay_bounds_are_checked_before_the_signal_is_built() {
     refused(&with(&["--caution", "NaN"]), &["--caution"]);
     refused(&with(&["--pga", "1e308"]), &["--pga"]);
     refused(
-        &["replay", "suite:1", "--bridge-freq", "1e308"],
+        &["device", "replay", "suite:1", "--bridge-freq", "1e308"],
         &["--bridge-freq"],
     );
-    refused(&with(&["--heartbeat-s", "1e9"]), &["--heartbeat-s"]);
-    refused(&with(&["--heartbeat-s", "0.001"]), &["--heartbeat-s"]);
+    refused(&with(&["--heartbeat", "1e9"]), &["--heartbeat"]);
+    refused(&with(&["--heartbeat", "0.001"]), &["--heartbeat"]);
     refused(&with(&["--start-utc", "yesterday"]), &["--start-utc"]);
     refused(
         &with(&["--azimuth", "30"]),
@@ -199,7 +199,7 @@ fn replay_bounds_are_checked_before_the_signal_is_built() {
         &["pair"],
     );
     refused(
-        &["decode", "no-such-file.bin", "--max-silence=-1"],
+        &["device", "decode", "no-such-file.bin", "--max-silence=-1"],
         &["--max-silence"],
     );
 }
@@ -210,7 +210,7 @@ fn campaign_grids_and_durations_are_bounded_before_any_work() {
     let out = d.join("out");
     let out = out.to_str().unwrap();
     let c = |extra: &[&'static str]| -> Vec<String> {
-        ["campaign", "--no-progress", "--out", out]
+        ["campaign", "run", "--no-progress", "--out", out]
             .iter()
             .map(|s| s.to_string())
             .chain(extra.iter().map(|s| s.to_string()))
@@ -221,9 +221,12 @@ fn campaign_grids_and_durations_are_bounded_before_any_work() {
         let a: Vec<&str> = a.iter().map(String::as_str).collect();
         refused(&a, needles);
     };
-    go(&["--freqs", "1:1e9:1e-9"], &["more than the 1000"]);
-    go(&["--freqs", "1:inf:1"], &["frequencies `1:inf:1`"]);
-    go(&["--freqs", "1,1e308"], &["bridge frequency 1e308 Hz"]);
+    go(&["--bridge-freq", "1:1e9:1e-9"], &["more than the 1000"]);
+    go(&["--bridge-freq", "1:inf:1"], &["frequencies `1:inf:1`"]);
+    go(
+        &["--bridge-freq", "1,1e308"],
+        &["bridge frequency 1e308 Hz"],
+    );
     go(&["--max-duration", "NaN"], &["--max-duration = NaN"]);
     go(&["--max-duration=-3"], &["--max-duration = -3"]);
     go(&["--pga-cap", "1e308"], &["PGA grid"]);
@@ -244,34 +247,77 @@ fn campaign_grids_and_durations_are_bounded_before_any_work() {
 #[test]
 fn the_other_commands_check_their_numbers_before_any_work() {
     refused(
-        &["simulate", "suite:1", "--speed", "inf"],
+        &["vehicle", "simulate", "suite:1", "--speed", "inf"],
         &["--speed", "inf"],
     );
-    refused(&["simulate", "suite:1", "--pga", "1e308"], &["--pga"]);
-    refused(&["sweep", "--amplitude", "1e308"], &["--amplitude"]);
-    refused(&["sweep", "--speed", "NaN"], &["--speed", "NaN"]);
-    refused(&["modes", "--speed=-300"], &["--speed"]);
-    refused(&["hunting", "--duration", "1e12"], &["--duration"]);
-    refused(&["hunting", "--speeds", "200:1e9:1"], &["200:1e9:1"]);
-    refused(&["hunting", "--speeds", "200,900"], &["--speeds", "900"]);
     refused(
-        &["vbi-check", "--record", "x.AT2", "--duration", "1e12"],
-        &["--duration"],
-    );
-    refused(
-        &["vbi-check", "--record", "x.AT2", "--pga", "1,1e308"],
+        &["vehicle", "simulate", "suite:1", "--pga", "1e308"],
         &["--pga"],
     );
     refused(
-        &["vbi-check", "--record", "x.AT2", "--cars", "1000000"],
+        &["vehicle", "sweep", "--amplitude", "1e308"],
+        &["--amplitude"],
+    );
+    refused(&["vehicle", "sweep", "--speed", "NaN"], &["--speed", "NaN"]);
+    refused(&["vehicle", "modes", "--speed=-300"], &["--speed"]);
+    refused(
+        &["vehicle", "hunting", "--duration", "1e12"],
+        &["--duration"],
+    );
+    refused(
+        &["vehicle", "hunting", "--speed", "200:1e9:1"],
+        &["200:1e9:1"],
+    );
+    refused(
+        &["vehicle", "hunting", "--speed", "200,900"],
+        &["--speed", "900"],
+    );
+    refused(
+        &[
+            "bridge",
+            "vbi-check",
+            "--record",
+            "x.AT2",
+            "--duration",
+            "1e12",
+        ],
+        &["--duration"],
+    );
+    refused(
+        &[
+            "bridge",
+            "vbi-check",
+            "--record",
+            "x.AT2",
+            "--pga",
+            "1,1e308",
+        ],
+        &["--pga"],
+    );
+    refused(
+        &[
+            "bridge",
+            "vbi-check",
+            "--record",
+            "x.AT2",
+            "--cars",
+            "1000000",
+        ],
         &["--cars"],
     );
     refused(
-        &["verify", "--records", "x.AT2", "--pgas", "1,1e308"],
-        &["--pgas"],
+        &[
+            "campaign",
+            "verify",
+            "--records",
+            "x.AT2",
+            "--pga",
+            "1,1e308",
+        ],
+        &["--pga"],
     );
     refused(
-        &["verify", "--records", "x.AT2", "--speed", "inf"],
+        &["campaign", "verify", "--records", "x.AT2", "--speed", "inf"],
         &["--speed"],
     );
 }

@@ -8,9 +8,10 @@ use std::process::Command;
 
 const ARGS: &[&str] = &[
     "campaign",
+    "run",
     "--max-records",
     "2",
-    "--freqs",
+    "--bridge-freq",
     "1,2.5",
     "--max-duration",
     "6",
@@ -98,7 +99,7 @@ fn reduced_campaign_is_deterministic_resumable_and_mergeable() {
         "a shard must not bake a partial table"
     );
     let m = Command::new(bin())
-        .args(["merge", "--out"])
+        .args(["campaign", "merge", "--out"])
         .arg(&merged)
         .arg(&s0)
         .arg(&s1)
@@ -112,7 +113,7 @@ fn reduced_campaign_is_deterministic_resumable_and_mergeable() {
     same(&one, &merged);
     // a merge with a shard missing is refused
     let bad = Command::new(bin())
-        .args(["merge", "--out"])
+        .args(["campaign", "merge", "--out"])
         .arg(dir("bad"))
         .arg(&s0)
         .output()
@@ -188,7 +189,7 @@ fn reduced_campaign_is_deterministic_resumable_and_mergeable() {
         std::fs::copy(one.join(f), replotted.join(f)).unwrap();
     }
     let rp = Command::new(bin())
-        .arg("replot")
+        .args(["campaign", "replot"])
         .arg(&replotted)
         .output()
         .unwrap();

@@ -11,9 +11,10 @@ use std::process::Command;
 /// (both derail at 12 m/s2, a few seconds).
 const ARGS: &[&str] = &[
     "campaign",
+    "run",
     "--max-records",
     "2",
-    "--freqs",
+    "--bridge-freq",
     "1",
     "--max-duration",
     "6",
@@ -185,7 +186,7 @@ fn a_merge_of_shards_that_disagree_on_a_pair_is_refused() {
     let m = dir("merge-out");
     let (ms, bs) = (m.to_str().unwrap(), b.to_str().unwrap());
     // identical duplicates are one campaign's pairs twice: accepted, same outputs
-    let (code, err) = run(&["merge", "--out", ms, a.to_str().unwrap(), bs]);
+    let (code, err) = run(&["campaign", "merge", "--out", ms, a.to_str().unwrap(), bs]);
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(
         std::fs::read(m.join("pairs.csv")).unwrap(),
@@ -199,7 +200,7 @@ fn a_merge_of_shards_that_disagree_on_a_pair_is_refused() {
         &settings_hash(&b),
     );
     write_lines(&ck, &l);
-    let (code, err) = run(&["merge", "--out", ms, a.to_str().unwrap(), bs]);
+    let (code, err) = run(&["campaign", "merge", "--out", ms, a.to_str().unwrap(), bs]);
     assert_eq!(code, Some(1), "{err}");
     assert!(
         err.contains("record 1 at 1 Hz") && err.contains("different results"),

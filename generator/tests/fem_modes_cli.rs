@@ -8,8 +8,15 @@ fn bridge_modes_command_prints_lowest_lateral_frequency() {
     std::fs::create_dir_all(&dir).unwrap();
     let csv = dir.join("modes.csv");
     let out = Command::new(env!("CARGO_BIN_EXE_generator"))
-        .args(["bridge-modes", "--spans", "9", "--elements-per-span", "4"])
-        .args(["--pier-elements", "2", "--modes", "2", "--csv"])
+        .args([
+            "bridge",
+            "modes",
+            "--spans",
+            "9",
+            "--elements-per-span",
+            "4",
+        ])
+        .args(["--pier-elements", "2", "--count", "2", "--csv"])
         .arg(&csv)
         .output()
         .unwrap();

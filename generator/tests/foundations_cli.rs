@@ -5,7 +5,7 @@ use common::generator;
 
 #[test]
 fn bridge_command_gives_2_9_hz_at_20_m() {
-    let (ok, out, _) = generator(&["bridge", "--height", "20", "--json"]);
+    let (ok, out, _) = generator(&["bridge", "sdof", "--pier-height", "20", "--json"]);
     assert!(ok);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let f = v[0]["sdof"]["freq_hz"].as_f64().unwrap();
@@ -69,17 +69,17 @@ fn errors_print_a_chain_and_exit_non_zero() {
     );
     let (ok, _, err) = generator(&["ims", "suite:99"]);
     assert!(!ok && err.contains("suite:1 .. suite:22"), "{err}");
-    let (ok, _, _) = generator(&["bridge"]);
-    assert!(!ok);
+    let (ok, _, err) = generator(&["bridge", "sdof"]);
+    assert!(!ok && err.contains("--pier-height"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn help_explains_every_command_with_an_example() {
-    for cmd in ["ims", "bridge", "spectrum", "suite"] {
-        let (ok, out, _) = generator(&[cmd, "--help"]);
+    for cmd in [&["ims"][..], &["bridge", "sdof"], &["spectrum"], &["suite"]] {
+        let (ok, out, _) = generator(&[cmd, &["--help"]].concat());
         assert!(ok);
-        assert!(out.contains("Example:\n  generator "), "{cmd}: {out}");
+        assert!(out.contains("Example:\n  generator "), "{cmd:?}: {out}");
     }
 }
 

@@ -93,9 +93,9 @@ fn station_records(sta: &str, c1: &[i32], c2: &[i32], rate: f64) -> Vec<(String,
 
 fn listen(args: &[&str], out: &Path) -> Child {
     Command::new(env!("CARGO_BIN_EXE_generator"))
-        .arg("listen")
+        .args(["device", "listen"])
         .args(args)
-        .arg("--out")
+        .arg("--messages")
         .arg(out)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -154,10 +154,10 @@ fn a_fema_pair_over_seedlink_gives_the_messages_of_replay_through_a_server_resta
         "8",
         "--rate",
         "100",
-        "--heartbeat-s",
+        "--heartbeat",
         "1",
     ];
-    let mut args = vec!["replay", rec];
+    let mut args = vec!["device", "replay", rec];
     args.extend(replay_args);
     args.extend(["--start-utc", START, "--json", "--counts"]);
     args.push(counts.to_str().unwrap());
@@ -199,7 +199,7 @@ fn a_fema_pair_over_seedlink_gives_the_messages_of_replay_through_a_server_resta
             "ground",
             "--rate",
             "100",
-            "--heartbeat-s",
+            "--heartbeat",
             "1",
         ],
         &out,
@@ -284,6 +284,7 @@ fn an_unreachable_server_is_retried_with_a_growing_backoff() {
     let d = tmp("unreachable");
     let o = Command::new(env!("CARGO_BIN_EXE_generator"))
         .args([
+            "device",
             "listen",
             "--server",
             &format!("127.0.0.1:{port}"),
@@ -293,9 +294,9 @@ fn an_unreachable_server_is_retried_with_a_growing_backoff() {
             "b1:2.9",
             "--rate",
             "100",
-            "--run-for-s",
+            "--run-for",
             "3",
-            "--out",
+            "--messages",
         ])
         .arg(d.join("out.jsonl"))
         .output()
@@ -336,7 +337,7 @@ fn messages_an_unreachable_broker_never_acknowledges_are_counted_and_exit_1() {
             "b1:2.9:30",
             "--rate",
             "100",
-            "--heartbeat-s",
+            "--heartbeat",
             "1",
             "--mqtt",
             &format!("127.0.0.1:{closed}"),
@@ -362,12 +363,13 @@ fn messages_an_unreachable_broker_never_acknowledges_are_counted_and_exit_1() {
 #[test]
 fn bad_stream_and_bridge_specifications_are_refused_with_the_option() {
     let base = [
+        "device",
         "listen",
         "--server",
         "127.0.0.1:18000",
         "--rate",
         "100",
-        "--out",
+        "--messages",
         "/dev/null",
     ];
     for (extra, needle) in [

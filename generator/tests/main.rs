@@ -9,6 +9,7 @@ mod assess_check;
 mod bounded_inputs;
 mod campaign_e2e;
 mod campaign_integrity;
+mod cli_grammar;
 mod contact_basic;
 mod contact_forces;
 mod contact_geometry;

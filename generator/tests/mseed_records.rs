@@ -550,6 +550,7 @@ fn the_cli_reads_mseed_with_gain_and_channel_and_exits_1_on_a_corrupt_record() {
     std::fs::write(d.join("gains.txt"), format!("XX.NIS.00.HN? {GAIN}\n")).unwrap();
     let stations = d.join("gains.txt");
     let (ok, out, err) = common::generator(&[
+        "device",
         "replay",
         ps,
         "--channel",
@@ -562,6 +563,7 @@ fn the_cli_reads_mseed_with_gain_and_channel_and_exits_1_on_a_corrupt_record() {
     ]);
     assert!(ok, "{err}");
     let (ok2, out2, err2) = common::generator(&[
+        "device",
         "replay",
         e.meta.source.as_ref().unwrap().to_str().unwrap(),
         "--bridge-freq",

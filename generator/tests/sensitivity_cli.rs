@@ -38,6 +38,7 @@ fn compare_writes_ratios_table_and_plot() {
     campaign(&d.join("slow"), |f| 2.0 * (2.0 + f));
     let out = d.join("sens");
     let (ok, stdout, stderr) = generator(&[
+        "campaign",
         "compare",
         "--run",
         &format!("300 km/h={}", d.join("ref").display()),
@@ -78,6 +79,7 @@ fn a_corrupt_fragility_file_is_refused_with_file_and_line() {
     .unwrap();
     let out = d.join("sens");
     let (ok, _, stderr) = generator(&[
+        "campaign",
         "compare",
         "--run",
         &format!("a={}", d.join("ref").display()),

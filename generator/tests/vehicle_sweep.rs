@@ -127,8 +127,14 @@ fn sweep_peak_with_the_stoppers_open_is_the_sway_roll_mode() {
 fn sweep_command_writes_flags_and_rejects_bad_options() {
     let dir = std::env::temp_dir().join(format!("sweep-cli-{}", std::process::id()));
     let out = dir.to_str().unwrap();
-    let (ok, stdout, stderr) =
-        common::generator(&["sweep", "--freqs", "2.0:2.02:0.02", "--out", out]);
+    let (ok, stdout, stderr) = common::generator(&[
+        "vehicle",
+        "sweep",
+        "--excitation-freq",
+        "2.0:2.02:0.02",
+        "--out",
+        out,
+    ]);
     assert!(ok, "{stderr}");
     assert!(
         stdout.contains("closed-form car-body sway-roll"),
@@ -146,13 +152,29 @@ fn sweep_command_writes_flags_and_rejects_bad_options() {
     assert!(dir.join("sweep.svg").is_file());
     std::fs::remove_dir_all(&dir).ok();
     for (bad, names) in [
-        (vec!["sweep", "--freqs", "a:b"], "frequencies `a:b`"),
         (
-            vec!["sweep", "--freqs", "1:2:0.1", "--measure-cycles", "3"],
+            vec!["vehicle", "sweep", "--excitation-freq", "a:b"],
+            "frequencies `a:b`",
+        ),
+        (
+            vec![
+                "vehicle",
+                "sweep",
+                "--excitation-freq",
+                "1:2:0.1",
+                "--measure-cycles",
+                "3",
+            ],
             "--measure-cycles >= 5",
         ),
         (
-            vec!["sweep", "--freqs", "1:2:0.1", "--amplitude=-1"],
+            vec![
+                "vehicle",
+                "sweep",
+                "--excitation-freq",
+                "1:2:0.1",
+                "--amplitude=-1",
+            ],
             "--amplitude` = -1",
         ),
     ] {

@@ -197,7 +197,7 @@ fn sensor_range_and_resolution_faults_show_in_the_replay() {
 }
 
 /// The reported case: Kobe NIS000 scaled to PGA 10 m/s², 2.9 Hz bridge, deck mode, sensor
-/// 1e-3 m/s² per count, 30 s quiet tail (`generator replay RSN1111_KOBE_NIS000.AT2 --pga 10
+/// 1e-3 m/s² per count, 30 s quiet tail (`generator device replay RSN1111_KOBE_NIS000.AT2 --pga 10
 /// --bridge-freq 2.9 [--clip 5] --counts-scale 0.001 --tail 30`). With the 4 g sensor range it
 /// reaches STOP; with a 5 m/s² range it clips and its measured SI stays low, and it must never
 /// end "normal, no faults": the level rises at the clip, the end messages carry the clipping

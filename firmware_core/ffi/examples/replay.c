@@ -4,10 +4,10 @@
  *
  *   replay TABLE.drft COUNTS.txt FRAMES.bin deck|ground BRIDGE_HZ [RATE_HZ]
  *
- * COUNTS.txt: one integer per line (`generator replay ... --counts COUNTS.txt` writes it, with
+ * COUNTS.txt: one integer per line (`generator device replay ... --counts COUNTS.txt` writes it, with
  * the same sensor defaults as drft_default_config(): 1e-4 m/s2 per count, 392266 counts full
  * scale). Prints the alarm timeline (time, level, SI, p_f) and writes the frame stream, which
- * `generator decode FRAMES.bin` turns into JSON lines. Exit status 0 ok, 1 usage, 2 I/O, 3 a
+ * `generator device decode FRAMES.bin` turns into JSON lines. Exit status 0 ok, 1 usage, 2 I/O, 3 a
  * refused table or configuration.
  *
  * Build (see .ci/e2e-ffi.sh):

@@ -217,7 +217,7 @@ extern "C" {
 #endif // __cplusplus
 
 /**
- * A configuration with the defaults of `generator replay`: 100 Hz, 1e-4 m/s² per count,
+ * A configuration with the defaults of `generator device replay`: 100 Hz, 1e-4 m/s² per count,
  * full scale and saturation 392 266 counts (4 g), deck mode, one bridge of 2 Hz and 5 %
  * damping, caution 0.1, stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset 0.2 m/s²
  * over 30 s, fault hold 10 s.

@@ -24,7 +24,7 @@
 //! bridge channels chosen at run time ([`DRFT_MAX_BRIDGES`]); storage is sized for the largest
 //! (`drft_storage_size()` bytes, alignment `drft_storage_align()`). Every function checks its
 //! pointers for null, never panics and never allocates except `drft_create`. Frames are the
-//! ones `firmware_core::message` encodes (decode them with `generator decode`).
+//! ones `firmware_core::message` encodes (decode them with `generator device decode`).
 //!
 //! Return codes: `0` success (`drft_next_frame`: `1` a frame was written, `0` queue empty),
 //! negative values are errors ([`DRFT_ERR_NULL`], [`DRFT_ERR_BRIDGES`], [`DRFT_ERR_MODE`],
@@ -50,7 +50,7 @@
 //!
 //! | figure | value | command |
 //! |---|---|---|
-//! | C example vs `generator replay`, Kobe NIS000, 2.9 Hz, deck and ground mode, baked table | frame streams byte-identical (43 bytes, 3 messages each) | `bash .ci/e2e-ffi.sh` |
+//! | C example vs `generator device replay`, Kobe NIS000, 2.9 Hz, deck and ground mode, baked table | frame streams byte-identical (43 bytes, 3 messages each) | `bash .ci/e2e-ffi.sh` |
 //! | host instructions/sample, ground mode, same counts (callgrind `Ir`) | 1 bridge 1 519, 4 bridges 5 624, 16 bridges 22 064 | `bash firmware_core/ffi/bench/callgrind_ground.sh TABLE COUNTS` (run by `.ci/e2e-m4.sh`) |
 //! | `drft_storage_size()` (x86-64), alignment 8 | 17 488 bytes (16 channels; `Evaluator<33,16>` + tag; 12 080 before the second-axis state and the 53-message queue) | `cargo test -p firmware_ffi storage -- --nocapture` |
 
@@ -434,7 +434,7 @@ impl DrftEvaluator {
     }
 }
 
-/// A configuration with the defaults of `generator replay`: 100 Hz, 1e-4 m/s² per count,
+/// A configuration with the defaults of `generator device replay`: 100 Hz, 1e-4 m/s² per count,
 /// full scale and saturation 392 266 counts (4 g), deck mode, one bridge of 2 Hz and 5 %
 /// damping, caution 0.1, stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset 0.2 m/s²
 /// over 30 s, fault hold 10 s.

@@ -4,10 +4,10 @@
 //!    a TEST table with invented values before the campaign has baked one; printed first).
 //! 2. Streams the embedded test signal (sensor counts, 1e-4 m/s² per count, full scale
 //!    392 266 counts, 100 Hz) through a ground-mode evaluator for one 2.9 Hz, 5 % bridge with
-//!    the defaults of `generator replay` (caution 0.1, stop 0.5, trigger 0.05 m/s², quiet
+//!    the defaults of `generator device replay` (caution 0.1, stop 0.5, trigger 0.05 m/s², quiet
 //!    10 s, stuck 2 s, offset 0.2 m/s² over 30 s), draining the queue after every sample, and
 //!    prints each message (`msg ...`) and its COBS frame in hex (`frame ...`): `.ci/e2e-m4.sh`
-//!    compares the frames byte for byte with `generator replay --mode ground --frames`.
+//!    compares the frames byte for byte with `generator device replay --mode ground --frames`.
 //! 3. Executed instructions per sample in ground mode for 1, 4 and 16 bridges: SysTick at
 //!    25 MHz under `-icount shift=0` (1 instruction = 1 ns = 1/40 tick), N1 = 1000 and
 //!    N2 = 3000 samples of the signal, difference over 2000 samples (fixed costs cancel), inside
@@ -18,7 +18,7 @@
 //!
 //! | figure | value |
 //! |---|---|
-//! | frames vs `generator replay --mode ground` on the host | byte-identical (72 bytes, 5 messages) |
+//! | frames vs `generator device replay --mode ground` on the host | byte-identical (72 bytes, 5 messages) |
 //! | executed instructions/sample, ground mode, 1 / 4 / 16 bridges | 1 436 / 5 236 / 20 361 |
 //! | host (x86-64, callgrind `Ir`), same counts and configuration | 1 519 / 5 624 / 22 064 |
 //! | flash, application alone (`--no-default-features`) | 87 944 B text (of which signal 20 784 B, table 487 B; f32 `Display` for the semihosting lines ~14 KB), 0 data, 12 bss |
@@ -61,7 +61,7 @@ fn samples() -> usize {
     SIGNAL.len() / 4
 }
 
-/// Ground mode with the defaults of `generator replay` (the host side of the comparison),
+/// Ground mode with the defaults of `generator device replay` (the host side of the comparison),
 /// the trigger given.
 fn config<const B: usize>(freqs: [f64; B], trigger: f64) -> Config<B> {
     let bridges = freqs.map(|f| BridgeSpec {

@@ -1,9 +1,9 @@
 //! firmware_core's streaming evaluator from Python: `Config`, `Evaluator`, `decode`.
 //!
-//! A thin layer over `firmware_core::Evaluator` as `generator replay` drives it: every
+//! A thin layer over `firmware_core::Evaluator` as `generator device replay` drives it: every
 //! sample pushed, the message queue drained after each one, every message COBS-framed into
 //! the byte stream a device sends; the messages handed back are those frames decoded again
-//! (what a gateway sees), as the dicts of `generator decode`.
+//! (what a gateway sees), as the dicts of `generator device decode`.
 
 use firmware_core::alarm::{DetectorConfig, Levels};
 use firmware_core::evaluator::{
@@ -19,7 +19,7 @@ use serde_json::Value;
 
 use crate::FragilityTable;
 
-/// Evaluator configuration in physical units; the defaults are those of `generator replay`.
+/// Evaluator configuration in physical units; the defaults are those of `generator device replay`.
 #[pyclass(module = "derailment", frozen, get_all)]
 #[derive(Clone)]
 pub(crate) struct Config {
@@ -198,7 +198,7 @@ fn decoded<'py>(
 }
 
 /// Decodes a device's frame stream (COBS frames of postcard messages, each closed by a zero
-/// byte) into a list of dicts, one per frame, as `generator decode` prints them: `type`
+/// byte) into a list of dicts, one per frame, as `generator device decode` prints them: `type`
 /// (`event_start`, `alarm`, `fault`, `status`, `event_end`, `fault_cleared`) and its fields,
 /// `t_s` when `rate_hz` is given; a frame that does not decode is an item of type `error`
 /// with the byte offset of its delimiter, and decoding goes on. Bytes after the last zero (an

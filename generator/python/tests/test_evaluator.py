@@ -1,5 +1,5 @@
-"""The streaming evaluator against `generator replay`: the same counts give the same frame
-bytes, and the same decoded messages as `generator decode`."""
+"""The streaming evaluator against `generator device replay`: the same counts give the same frame
+bytes, and the same decoded messages as `generator device decode`."""
 
 import json
 import subprocess
@@ -27,7 +27,7 @@ def records():
 def cli_replay(exe, record, mode, tmp_path):
     frames, counts = tmp_path / f"{mode}.bin", tmp_path / f"{mode}.txt"
     subprocess.run(
-        [exe, "replay", record, "--pga", "4", "--bridge-freq", "2.9", "--mode", mode,
+        [exe, "device", "replay", record, "--pga", "4", "--bridge-freq", "2.9", "--mode", mode,
          "--table", TABLE, "--frames", frames, "--counts", counts],
         check=True, capture_output=True,
     )
@@ -52,7 +52,7 @@ def test_frames_are_byte_identical_to_generator_replay(generator_bin, tmp_path, 
         # the messages are the stream decoded, as the CLI decodes it
         assert msgs == d.decode(want, 100.0)
         out = subprocess.run(
-            [generator_bin, "decode", tmp_path / f"{mode}.bin", "--rate", "100"],
+            [generator_bin, "device", "decode", tmp_path / f"{mode}.bin", "--rate", "100"],
             check=True, capture_output=True, text=True,
         ).stdout
         assert msgs == [json.loads(line) for line in out.splitlines()]

@@ -46,32 +46,11 @@ pub struct AssessArgs {
     /// Section set of the girder and pier properties (`table1`).
     #[arg(long, default_value = "table1")]
     pub sections: String,
-    /// Override: span carried by one pier (m).
-    #[arg(long)]
-    pub span: Option<f64>,
-    /// Override: girder cross-section area (m2).
-    #[arg(long)]
-    pub girder_area: Option<f64>,
-    /// Override: girder density (kg/m3).
-    #[arg(long)]
-    pub girder_density: Option<f64>,
-    /// Override: extra constant load per pier (kg).
-    #[arg(long)]
-    pub extra_mass: Option<f64>,
-    /// Override: pier cross-section area (m2).
-    #[arg(long)]
-    pub pier_area: Option<f64>,
-    /// Override: pier density (kg/m3).
-    #[arg(long)]
-    pub pier_density: Option<f64>,
-    /// Override: pier second moment of area for transverse bending (m4).
-    #[arg(long)]
-    pub pier_inertia: Option<f64>,
-    /// Override: pier Young's modulus (Pa).
-    #[arg(long)]
-    pub pier_modulus: Option<f64>,
+    /// Overrides of the section set's girder and pier properties.
+    #[command(flatten)]
+    pub overrides: super::args::SectionArgs,
     /// Bridge damping ratio (default: the table's; in line mode for rows without `zeta`).
-    #[arg(long)]
+    #[arg(long = "bridge-zeta", value_name = "BRIDGE_ZETA", alias = "zeta")]
     pub zeta: Option<f64>,
     /// Record file or `suite:N`; repeat for several.
     #[arg(long)]
@@ -79,8 +58,11 @@ pub struct AssessArgs {
     /// A folder of records (through its MANIFEST.csv if present) or a MANIFEST.csv file.
     #[arg(long)]
     pub records: Option<PathBuf>,
-    /// With --records: every horizontal component instead of the first of each record.
-    #[arg(long)]
+    /// With --records: the components of each record.
+    #[arg(long, value_enum, default_value_t = super::args::Components::First)]
+    pub components: super::args::Components,
+    /// The previous spelling of `--components both`.
+    #[arg(long, hide = true)]
     pub both_components: bool,
     /// miniSEED channel and gain (for --record and --records).
     #[command(flatten)]
@@ -92,13 +74,13 @@ pub struct AssessArgs {
     #[arg(long, default_value = "tables/derailment_fragility.json")]
     pub table: PathBuf,
     /// SVG plot: the cloud map with the assessed point(s); for a line also p_f vs chainage.
-    #[arg(long, default_value = "assess.svg")]
+    #[arg(long, value_name = "PATH", default_value = "assess.svg")]
     pub plot: PathBuf,
     /// Do not draw the plot.
     #[arg(long)]
     pub no_plot: bool,
-    /// Line mode: also write the sorted result table as CSV to this file.
-    #[arg(long)]
+    /// Line mode: also write the sorted result table as CSV to this file (`-`: standard output).
+    #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
     /// Print JSON instead of text.
     #[arg(long)]
@@ -113,23 +95,7 @@ fn properties(a: &AssessArgs) -> Result<(String, BridgeProperties), CliError> {
         }
         .into());
     };
-    let overrides = [
-        (a.span, &mut props.span),
-        (a.girder_area, &mut props.girder_area),
-        (a.girder_density, &mut props.girder_density),
-        (a.extra_mass, &mut props.extra_mass),
-        (a.pier_area, &mut props.pier_area),
-        (a.pier_density, &mut props.pier_density),
-        (a.pier_inertia, &mut props.pier_inertia),
-        (a.pier_modulus, &mut props.pier_modulus),
-    ];
-    let mut custom = false;
-    for (v, t) in overrides {
-        if let Some(v) = v {
-            *t = v;
-            custom = true;
-        }
-    }
+    let custom = a.overrides.apply(&mut props);
     let name = if custom {
         format!("{} (modified)", a.sections)
     } else {
@@ -146,7 +112,7 @@ fn load_records(a: &AssessArgs) -> Result<Vec<Record>, CliError> {
         out.push(src.load()?);
     }
     if let Some(p) = &a.records {
-        let choice = if a.both_components {
+        let choice = if a.both_components || a.components == super::args::Components::Both {
             ComponentChoice::Both
         } else {
             ComponentChoice::First
@@ -349,7 +315,10 @@ fn line_text(a: &LineAssessment) -> String {
 /// Validates and runs.
 pub fn run(a: AssessArgs) -> Result<(), CliError> {
     let pga = a.pga.map(|p| config::positive("--pga", p)).transpose()?;
-    let zeta = a.zeta.map(|z| config::damping("--zeta", z)).transpose()?;
+    let zeta = a
+        .zeta
+        .map(|z| config::damping("--bridge-zeta", z))
+        .transpose()?;
     let table = bake::read_table(&a.table).map_err(assess::AssessError::from)?;
     assess::validate_table(&table)?;
     let recs = load_records(&a)?;
@@ -365,7 +334,7 @@ pub fn run(a: AssessArgs) -> Result<(), CliError> {
         }
         let res = assess::assess_line(&table, &line, &recs, pga)?;
         if let Some(c) = &a.csv {
-            std::fs::write(c, assess::line_result_csv(&res)).map_err(super::write_err(c))?;
+            emit(Some(c), &assess::line_result_csv(&res))?;
             text += &format!("wrote {}\n", c.display());
         }
         if !a.no_plot {

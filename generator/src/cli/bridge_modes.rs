@@ -1,4 +1,4 @@
-//! `generator bridge-modes`: natural modes of the finite-element viaduct.
+//! `generator bridge modes`: natural modes of the finite-element viaduct.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -25,8 +25,13 @@ pub struct FemArgs {
     /// Beam elements per pier.
     #[arg(long, default_value_t = 4)]
     pub pier_elements: usize,
-    /// Rayleigh damping ratio.
-    #[arg(long, default_value_t = 0.05)]
+    /// Bridge damping ratio (Rayleigh).
+    #[arg(
+        long = "bridge-zeta",
+        value_name = "BRIDGE_ZETA",
+        alias = "zeta",
+        default_value_t = 0.05
+    )]
     pub zeta: f64,
 }
 
@@ -46,11 +51,11 @@ impl FemArgs {
     }
 }
 
-/// Arguments of `generator bridge-modes`.
+/// Arguments of `generator bridge modes`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Example:\n  generator bridge-modes --pier-height 20 --modes 4\n  \
-generator bridge-modes --spans 5 --modes 10 --csv modes.csv\n\n\
+    after_help = "Example:\n  generator bridge modes --pier-height 20 --count 4\n  \
+generator bridge modes --spans 5 --count 10 --csv modes.csv\n\n\
 Out-of-plane (lateral, torsion) and in-plane (longitudinal, vertical) modes are computed \
 separately (the viaduct is symmetric about its centre-line plane). The lowest out-of-plane mode \
 is the lowest lateral mode; it is compared with the decoupled SDOF estimate."
@@ -60,10 +65,15 @@ pub struct BridgeModesArgs {
     #[command(flatten)]
     pub fem: FemArgs,
     /// Modes per class.
-    #[arg(long, default_value_t = 4)]
+    #[arg(
+        long = "count",
+        value_name = "COUNT",
+        alias = "modes",
+        default_value_t = 4
+    )]
     pub modes: usize,
-    /// Also write the modes as CSV here.
-    #[arg(long)]
+    /// Also write the modes as CSV here (`-`: standard output).
+    #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
 }
 

@@ -1,33 +1,14 @@
-//! `generator campaign` and `generator merge`: the IDA campaign, its shards and their merge.
+//! `generator campaign run` and `generator campaign merge`: the IDA campaign, its shards and
+//! their merge.
 
+use super::args::{Components, IrregularityArgs};
 use super::CliError;
 use crate::campaign::ida::{IdaSettings, Search};
 use crate::campaign::run::{self, CampaignSettings, RecordSource, RunOptions};
 use crate::campaign::Shard;
 use crate::fragility::Estimator;
-use crate::track::irregularity::{GermanLevel, IrregularitySettings};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
-
-/// Which horizontal components of each record.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Components {
-    /// The first component of each record in MANIFEST order (22 for FEMA).
-    First,
-    /// Both horizontal components (44 for FEMA).
-    Both,
-}
-
-/// Track irregularity choice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Irregularity {
-    /// Perfect track.
-    None,
-    /// German high-speed spectra, low disturbance.
-    GermanLow,
-    /// German high-speed spectra, high disturbance.
-    GermanHigh,
-}
 
 /// IDA search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -44,7 +25,7 @@ fn defaults() -> CampaignSettings {
     CampaignSettings::default()
 }
 
-/// Arguments of `generator campaign`.
+/// Arguments of `generator campaign run`.
 #[derive(Debug, Args)]
 pub struct CampaignArgs {
     /// Folder of ground motions (with MANIFEST.csv), e.g. ../shared/records/fema-p695-far-field;
@@ -58,7 +39,12 @@ pub struct CampaignArgs {
     #[command(flatten)]
     pub deck: super::deck::DeckArgs,
     /// Bridge frequencies (Hz): `start:stop:step` or a comma list.
-    #[arg(long, default_value = "0.5:5.0:0.25")]
+    #[arg(
+        long = "bridge-freq",
+        value_name = "BRIDGE_FREQ",
+        alias = "freqs",
+        default_value = "0.5:5.0:0.25"
+    )]
     pub freqs: String,
     /// Train speed (km/h).
     #[arg(long, default_value_t = defaults().speed_kmh)]
@@ -67,10 +53,10 @@ pub struct CampaignArgs {
     #[arg(long, default_value_t = defaults().vehicle)]
     pub vehicle: String,
     /// Track irregularity.
-    #[arg(long, value_enum, default_value_t = Irregularity::None)]
-    pub irregularity: Irregularity,
+    #[command(flatten)]
+    pub irregularity: IrregularityArgs,
     /// Bridge SDOF damping ratio.
-    #[arg(long, default_value_t = defaults().bridge_damping)]
+    #[arg(long = "bridge-zeta", value_name = "BRIDGE_ZETA", alias = "damping", default_value_t = defaults().bridge_damping)]
     pub damping: f64,
     /// First PGA of the IDA (m/s²).
     #[arg(long, default_value_t = defaults().ida.start)]
@@ -119,7 +105,7 @@ pub struct CampaignArgs {
     /// Also copy the baked tables into this folder (e.g. `tables`).
     #[arg(long)]
     pub bake_into: Option<PathBuf>,
-    /// Run only shard K of N (`K/N`); merge the shard folders with `generator merge`.
+    /// Run only shard K of N (`K/N`); merge the shard folders with `generator campaign merge`.
     #[arg(long)]
     pub shard: Option<String>,
     /// Worker threads (default: all cores). Results do not depend on it.
@@ -200,14 +186,7 @@ impl CampaignArgs {
             bridge_damping: self.damping,
             speed_kmh: self.speed,
             vehicle: self.vehicle.clone(),
-            irregularity: match self.irregularity {
-                Irregularity::None => None,
-                Irregularity::GermanLow => Some(IrregularitySettings::default()),
-                Irregularity::GermanHigh => Some(IrregularitySettings {
-                    level: GermanLevel::High,
-                    ..Default::default()
-                }),
-            },
+            irregularity: self.irregularity.irregularity.settings(),
             ida: IdaSettings {
                 start: self.pga_start,
                 step: self.pga_step,
@@ -261,7 +240,7 @@ fn bake_into(out: &Path, dest: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Runs `generator campaign`.
+/// Runs `generator campaign run`.
 pub fn run(a: CampaignArgs) -> Result<(), CliError> {
     let settings = a.settings()?;
     if a.threads
@@ -296,7 +275,7 @@ pub fn run(a: CampaignArgs) -> Result<(), CliError> {
     let results = run::run_shard(&inputs, &a.out, &opts)?;
     if shard.count > 1 {
         eprintln!(
-            "shard {}/{} done: {} pairs in {:.1} s; merge the shard folders with `generator merge`",
+            "shard {}/{} done: {} pairs in {:.1} s; merge the shard folders with `generator campaign merge`",
             shard.index,
             shard.count,
             results.len(),
@@ -317,7 +296,7 @@ pub fn run(a: CampaignArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Arguments of `generator merge`.
+/// Arguments of `generator campaign merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
     /// Output folder of the merged campaign.
@@ -331,7 +310,7 @@ pub struct MergeArgs {
     pub shards: Vec<PathBuf>,
 }
 
-/// Runs `generator merge`.
+/// Runs `generator campaign merge`.
 pub fn run_merge(a: MergeArgs) -> Result<(), CliError> {
     let (file, results) = run::merge_shards(&a.shards)?;
     if file.settings.criteria[0] != crate::vehicle::criteria::Criterion::Lift

@@ -1,11 +1,11 @@
-//! `generator compare`: the sensitivity of the fragility to a campaign's settings.
+//! `generator campaign compare`: the sensitivity of the fragility to a campaign's settings.
 
 use super::CliError;
 use crate::products::sensitivity;
 use clap::Args;
 use std::path::PathBuf;
 
-/// Arguments of `generator compare`.
+/// Arguments of `generator campaign compare`.
 #[derive(Debug, Args)]
 pub struct CompareArgs {
     /// A campaign output folder (or its fragility.csv) as `LABEL=DIR`; give two or more, the
@@ -25,7 +25,7 @@ fn parse_run(s: &str) -> (String, PathBuf) {
     }
 }
 
-/// Runs `generator compare`.
+/// Runs `generator campaign compare`.
 pub fn run(a: CompareArgs) -> Result<(), CliError> {
     let specs: Vec<(String, PathBuf)> = a.runs.iter().map(|s| parse_run(s)).collect();
     let text = sensitivity::compare(&specs, &a.out)?;

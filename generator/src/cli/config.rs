@@ -80,8 +80,11 @@ pub enum ConfigError {
         reason: String,
     },
     /// Neither a pier height nor a target frequency.
-    #[error("give pier heights (`--height`) or a target frequency (`--freq`)")]
+    #[error("give pier heights (`--pier-height`) or a target frequency (`--bridge-freq`)")]
     BridgeNothingToDo,
+    /// JSON and CSV both asked on standard output.
+    #[error("`--json` and `--csv -` both print to standard output: give `--csv` a file")]
+    StdoutTwice,
 }
 
 pub use crate::units::num;

@@ -10,7 +10,7 @@ use clap::Args;
 pub struct DeckArgs {
     /// Deck motion under the track: `rail-level` (the girder also rolls with the pier top of
     /// the SDOF's cantilever shape, so the rails above it move more laterally and rise and
-    /// fall; the default, which `vbi-check` finds closer to the coupled train-bridge model) or
+    /// fall; the default, which `bridge vbi-check` finds closer to the coupled train-bridge model) or
     /// `girder` (the paper's pure-lateral SDOF).
     #[arg(long, value_enum, default_value_t = DeckModel::RailLevel)]
     pub deck_model: DeckModel,

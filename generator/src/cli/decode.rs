@@ -1,4 +1,4 @@
-//! `generator decode`: a device's frame stream (COBS/postcard) to JSON lines.
+//! `generator device decode`: a device's frame stream (COBS/postcard) to JSON lines.
 use std::io::{Read, Write};
 use std::path::PathBuf;
 
@@ -8,10 +8,10 @@ use super::CliError;
 use crate::cli::config;
 use crate::products::decode::DecodeError;
 
-/// Arguments of `generator decode`.
+/// Arguments of `generator device decode`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Example:\n  generator replay suite:5 --bridge-freq 2 --table t.drft --frames f.bin && generator decode f.bin --rate 100\n\n\
+    after_help = "Example:\n  generator device replay suite:5 --bridge-freq 2 --table t.drft --frames f.bin && generator device decode f.bin --rate 100\n\n\
 One JSON object per frame on standard output (fields in the generator::products::decode docs), with `utc` \
 times after the stream's time base; a frame that does not decode is an {\"type\":\"error\",...} line \
 and decoding goes on. A summary goes to standard error. With --max-silence S every gap of more than \

@@ -83,8 +83,9 @@ pub fn run(a: ImsArgs) -> Result<(), CliError> {
         source: a.record.source()?,
         pga: a.record.pga()?,
         bridge: a.record.bridge()?,
-        output: a.format.format(),
+        output: a.format.outputs()?.0,
     };
+    let csv_file = a.format.outputs()?.1;
     let (r, scale) = load_scaled(&cfg.source, cfg.pga)?;
     let ground = spectra::ims(&r.acc, r.dt);
     let deck_motion = cfg.bridge.map(|b| bridge::deck_motion(&b, &r.acc, r.dt));
@@ -108,6 +109,30 @@ pub fn run(a: ImsArgs) -> Result<(), CliError> {
         extra_rows.push(("si_k", "kine", e.ground, "si_k_d", e.deck));
     }
     let show_m = a.si_unit != SiUnit::Kine;
+    let csv = || {
+        let mut s = String::from("im,unit,ground,deck_im,deck\n");
+        for (k, deck_name) in DECK_NAMES.iter().enumerate() {
+            if k == 6 && !show_m {
+                continue;
+            }
+            let d = deck
+                .map(|d| format!("{:e}", d.values()[k]))
+                .unwrap_or_default();
+            s += &format!(
+                "{},{},{:e},{},{}\n",
+                Ims::NAMES[k],
+                Ims::UNITS[k],
+                ground.values()[k],
+                deck_name,
+                d
+            );
+        }
+        for (name, unit, g, dn, d) in &extra_rows {
+            let d = d.map(|d| format!("{d:e}")).unwrap_or_default();
+            s += &format!("{name},{unit},{g:e},{dn},{d}\n");
+        }
+        s
+    };
     let text = match cfg.output {
         OutputFormat::Json => {
             let out = Out {
@@ -123,30 +148,7 @@ pub fn run(a: ImsArgs) -> Result<(), CliError> {
             };
             serde_json::to_string_pretty(&out)? + "\n"
         }
-        OutputFormat::Csv => {
-            let mut s = String::from("im,unit,ground,deck_im,deck\n");
-            for (k, deck_name) in DECK_NAMES.iter().enumerate() {
-                if k == 6 && !show_m {
-                    continue;
-                }
-                let d = deck
-                    .map(|d| format!("{:e}", d.values()[k]))
-                    .unwrap_or_default();
-                s += &format!(
-                    "{},{},{:e},{},{}\n",
-                    Ims::NAMES[k],
-                    Ims::UNITS[k],
-                    ground.values()[k],
-                    deck_name,
-                    d
-                );
-            }
-            for (name, unit, g, dn, d) in &extra_rows {
-                let d = d.map(|d| format!("{d:e}")).unwrap_or_default();
-                s += &format!("{name},{unit},{g:e},{dn},{d}\n");
-            }
-            s
-        }
+        OutputFormat::Csv => csv(),
         OutputFormat::Table => {
             let mut s = format!(
                 "record {} (dt {} s, {} samples{})\n",
@@ -198,5 +200,9 @@ pub fn run(a: ImsArgs) -> Result<(), CliError> {
             s
         }
     };
-    emit(None, &text)
+    emit(None, &text)?;
+    if let Some(p) = csv_file {
+        emit(Some(p), &csv())?;
+    }
+    Ok(())
 }

@@ -1,4 +1,4 @@
-//! `generator listen`: the SeedLink gateway (`products::listen`).
+//! `generator device listen`: the SeedLink gateway (`products::listen`).
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -25,18 +25,18 @@ pub enum CapStatusArg {
     Test,
 }
 
-/// Arguments of `generator listen`.
+/// Arguments of `generator device listen`.
 #[derive(Debug, Args)]
 #[command(after_help = "Examples:\n  \
-generator listen --server 127.0.0.1:18000 --stream XX.BR01.00.HNN,HNE --bridge viaduct-3:2.9:30 --mode ground --rate 100 --heartbeat-s 1 --json-stdout\n  \
-generator listen --server seedlink.example.org:18000 --stream XX.BR01.00.HN1,HN2@15,105 --bridge b1:2.0:unknown --bridge b2:3.1:40 --mode ground --rate 200 --heartbeat-s 1 --mqtt 127.0.0.1:1883 --cap-dir alerts --out messages.jsonl\n\n\
+generator device listen --server 127.0.0.1:18000 --stream XX.BR01.00.HNN,HNE --bridge viaduct-3:2.9:30 --mode ground --rate 100 --heartbeat 1 --json\n  \
+generator device listen --server seedlink.example.org:18000 --stream XX.BR01.00.HN1,HN2@15,105 --bridge b1:2.0:unknown --bridge b2:3.1:40 --mode ground --rate 200 --heartbeat 1 --mqtt 127.0.0.1:1883 --cap-dir alerts --messages messages.jsonl\n\n\
 One evaluator per station (--stream, repeatable) and bridge (--bridge ID:FREQ_HZ[:AZIMUTH], repeatable; \
 AZIMUTH of the bridge's transverse direction, degrees clockwise from north, or `unknown` in ground mode), \
-built as `generator replay` builds it; the first record's start is the time base. Every message is one JSON \
-line {\"bridge\",\"message\",\"station\"}, `message` the object `generator replay --json` prints, on stdout \
-(--json-stdout), appended to --out, and on MQTT topic PREFIX/NET.STA/BRIDGE (QoS 1; CAP alerts on .../cap). \
+built as `generator device replay` builds it; the first record's start is the time base. Every message is one JSON \
+line {\"bridge\",\"message\",\"station\"}, `message` the object `generator device replay --json` prints, on stdout \
+(--json), appended to --messages, and on MQTT topic PREFIX/NET.STA/BRIDGE (QoS 1; CAP alerts on .../cap). \
 Alarms also give CAP 1.2 alerts (--cap-dir, MQTT). Receiver rule: no heartbeat of a bridge for two periods \
-plus the link latency is a fault, never safe. Stops at SIGINT/SIGTERM (or --run-for-s) with a summary on \
+plus the link latency is a fault, never safe. Stops at SIGINT/SIGTERM (or --run-for) with a summary on \
 stderr; exit status 1 if a message could not be published.")]
 pub struct ListenArgs {
     /// SeedLink server, HOST:PORT.
@@ -60,10 +60,10 @@ pub struct ListenArgs {
     #[command(flatten)]
     pub device: DeviceArgs,
     /// JSON lines on standard output.
-    #[arg(long)]
+    #[arg(long = "json", alias = "json-stdout")]
     pub json_stdout: bool,
     /// JSON lines appended to this file.
-    #[arg(long)]
+    #[arg(long = "messages", alias = "out", value_name = "PATH")]
     pub out: Option<PathBuf>,
     /// MQTT broker, HOST:PORT.
     #[arg(long)]
@@ -84,20 +84,35 @@ pub struct ListenArgs {
     #[arg(long, value_enum, default_value_t = CapStatusArg::Actual)]
     pub cap_status: CapStatusArg,
     /// Longest lead of a channel over a silent one before the silent one is a gap (s).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(
+        long = "max-skew",
+        value_name = "MAX_SKEW",
+        alias = "max-skew-s",
+        default_value_t = 10.0
+    )]
     pub max_skew_s: f64,
     /// A connection without data for this long is re-opened (s).
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(
+        long = "read-timeout",
+        value_name = "READ_TIMEOUT",
+        alias = "read-timeout-s",
+        default_value_t = 60.0
+    )]
     pub read_timeout_s: f64,
     /// Longest wait between connection attempts (s); the first is 0.5 s, doubling.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(
+        long = "retry-max",
+        value_name = "RETRY_MAX",
+        alias = "retry-max-s",
+        default_value_t = 30.0
+    )]
     pub retry_max_s: f64,
     /// Do not check the streams against the server's INFO STREAMS list (for a server that
     /// restricts INFO; an unknown stream is then only silence, which receivers read as a fault).
     #[arg(long)]
     pub no_stream_check: bool,
     /// Stop after this long (s); default: at SIGINT or SIGTERM.
-    #[arg(long)]
+    #[arg(long = "run-for", value_name = "RUN_FOR", alias = "run-for-s")]
     pub run_for_s: Option<f64>,
 }
 
@@ -184,12 +199,12 @@ pub fn config(a: &ListenArgs) -> Result<ListenConfig, CliError> {
         replay::check_config(&cfg, &table).map_err(|e| spec_err("--bridge", b, e.to_string()))?;
         bridges.push((r, cfg));
     }
-    let max_skew_s = config::in_range("--max-skew-s", a.max_skew_s, 0.0, 600.0, "s")?;
-    let read_timeout = config::in_range("--read-timeout-s", a.read_timeout_s, 1.0, 3600.0, "s")?;
-    let retry_max = config::in_range("--retry-max-s", a.retry_max_s, 0.5, 3600.0, "s")?;
+    let max_skew_s = config::in_range("--max-skew", a.max_skew_s, 0.0, 600.0, "s")?;
+    let read_timeout = config::in_range("--read-timeout", a.read_timeout_s, 1.0, 3600.0, "s")?;
+    let retry_max = config::in_range("--retry-max", a.retry_max_s, 0.5, 3600.0, "s")?;
     let run_for = a
         .run_for_s
-        .map(|t| config::in_range("--run-for-s", t, 0.0, 1e7, "s"))
+        .map(|t| config::in_range("--run-for", t, 0.0, 1e7, "s"))
         .transpose()?;
     let mqtt = match &a.mqtt {
         None => None,
@@ -230,9 +245,9 @@ pub fn config(a: &ListenArgs) -> Result<ListenConfig, CliError> {
     });
     if !a.json_stdout && a.out.is_none() && mqtt.is_none() && a.cap_dir.is_none() {
         return Err(spec_err(
-            "--json-stdout",
+            "--json",
             "",
-            "no output: give --json-stdout, --out, --mqtt or --cap-dir".into(),
+            "no output: give --json, --messages, --mqtt or --cap-dir".into(),
         ));
     }
     Ok(ListenConfig {

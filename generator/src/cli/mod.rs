@@ -1,9 +1,12 @@
-//! Command-line interface (clap derive): one variant of [`Command`] per subcommand, each with
-//! its own `Args` struct and `run` function in a module of this file. Adding a subcommand is
-//! adding a variant, an args struct and a module; [`Cli::run`] dispatches.
+//! Command-line interface (clap derive). The commands are grouped by noun: `ims`, `spectrum`,
+//! `suite` and `assess` stand alone, `bridge`, `vehicle`, `campaign` and `device` hold the verbs
+//! of their noun ([`Command`]). Each verb has its own `Args` struct and `run` function in a
+//! module of this folder; the argument groups several verbs share are in [`args`], flattened, so
+//! that one idea has one spelling. [`Cli::run`] dispatches.
 //!
 //! Arguments are converted into the validated configurations of [`crate::cli::config`] before any
-//! work is done; errors are [`CliError`] values whose `source()` chain `main` prints.
+//! work is done; errors are [`CliError`] values whose `source()` chain `main` prints. The spellings
+//! of the previous, flat command line are still accepted ([`legacy`]).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -17,6 +20,7 @@ use crate::spectra::{self, Ims};
 use crate::units;
 use config::{ConfigError, OutputFormat, RecordSource};
 
+pub mod args;
 mod assess;
 pub mod bridge_cmd;
 mod campaign;
@@ -25,6 +29,7 @@ pub mod config;
 mod deck;
 mod decode;
 pub mod ims;
+pub mod legacy;
 mod listen;
 mod replay;
 mod replot;
@@ -88,6 +93,8 @@ pub enum CliError {
 mod bridge_modes;
 mod vbi;
 
+pub use args::{FormatArgs, MseedArgs, RecordArgs, RecordInput};
+
 fn write_err(path: &Path) -> impl FnOnce(std::io::Error) -> CliError + '_ {
     move |source| CliError::Write {
         path: path.to_path_buf(),
@@ -95,9 +102,9 @@ fn write_err(path: &Path) -> impl FnOnce(std::io::Error) -> CliError + '_ {
     }
 }
 
-/// Writes `text` to `path`, or to standard output when `path` is `None`.
+/// Writes `text` to `path`, or to standard output when `path` is `None` or `-`.
 fn emit(path: Option<&Path>, text: &str) -> Result<(), CliError> {
-    match path {
+    match path.filter(|p| !args::is_stdout(p)) {
         Some(p) => std::fs::write(p, text).map_err(write_err(p)),
         None => std::io::stdout()
             .lock()
@@ -118,15 +125,19 @@ taken from the built-in synthetic suite as `suite:1` .. `suite:22`. All quantiti
 
 const EXAMPLES: &str = "Examples:\n  \
 generator ims ../shared/records/fema-p695-far-field/RSN953_NORTHR_MUL009.AT2 --pga 3 --bridge-freq 2.9\n  \
-generator bridge --height 20\n  \
+generator bridge sdof --pier-height 20\n  \
 generator spectrum suite:5 --bridge-freq 2.0 --csv spec.csv --plot spec.svg\n  \
 generator suite --out suite --fema ../shared/records/fema-p695-far-field\n  \
-generator campaign                       # the built-in suite, 19 frequencies, writes out/campaign\n  \
-generator campaign --records ../shared/records/fema-p695-far-field --bake-into tables\n  \
-generator compare --run \"300 km/h=tables/results\" --run \"150 km/h=out/v150\"\n  \
-generator simulate ../shared/records/fema-p695-far-field/RSN953_NORTHR_MUL009.AT2 --pga 2 --bridge-freq 2\n  \
-generator sweep\n  \
-generator modes";
+generator campaign run                   # the built-in suite, 19 frequencies, writes out/campaign\n  \
+generator campaign run --records ../shared/records/fema-p695-far-field --bake-into tables\n  \
+generator campaign compare --run \"300 km/h=tables/results\" --run \"150 km/h=out/v150\"\n  \
+generator vehicle simulate ../shared/records/fema-p695-far-field/RSN953_NORTHR_MUL009.AT2 --pga 2 --bridge-freq 2\n  \
+generator vehicle sweep\n  \
+generator vehicle modes\n  \
+generator device replay suite:5 --bridge-freq 2.9 --pga 4\n\n\
+Shared options mean the same in every command: --bridge-freq (Hz), --bridge-zeta, --pier-height (m), \
+--speed (km/h), --pga (m/s2), --vehicle, --out DIR, --json, --csv PATH (`-`: standard output), \
+--plot PATH.";
 
 /// The `generator` command line.
 #[derive(Debug, Parser)]
@@ -137,33 +148,45 @@ pub struct Cli {
     pub command: Command,
 }
 
-/// The subcommands.
+/// The subcommands: four that stand alone and four nouns with their verbs.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// The 8 intensity measures of a ground motion, and the 8 of the deck with a bridge.
     Ims(ims::ImsArgs),
-    /// The equivalent SDOF (mass, stiffness, frequency) of a pier and girder.
-    Bridge(bridge_cmd::BridgeArgs),
     /// Response spectra (Sd, PSV, PSA) of the ground and of the deck, as CSV and SVG.
     Spectrum(spectrum::SpectrumArgs),
     /// Writes the built-in synthetic suite as files, with its spectra against the FEMA set.
     Suite(suite::SuiteArgs),
-    /// Streams a record through firmware_core as a device would; prints the alarm timeline.
-    Replay(replay::ReplayArgs),
-    /// Decodes a device's COBS/postcard frame stream into JSON lines.
-    Decode(decode::DecodeArgs),
-    /// SeedLink gateway: live stations through the evaluator, messages to JSON, MQTT, CAP.
-    Listen(listen::ListenArgs),
-    /// The fragility campaign: IDA over records x bridge frequencies, fragility, tables, plots.
-    Campaign(campaign::CampaignArgs),
-    /// Full simulations of motions outside the campaign set against the table's p_f.
-    Verify(verify::VerifyArgs),
-    /// Merges the shard folders of a sharded campaign into one campaign's outputs.
-    Merge(campaign::MergeArgs),
-    /// Compares the fragility of several campaigns (sensitivity to speed, irregularity...).
-    Compare(compare::CompareArgs),
-    /// Redraws a finished campaign's plots from its saved CSV files (no simulation).
-    Replot(replot::ReplotArgs),
+    /// The bridge: its equivalent SDOF, the finite-element viaduct's modes, the coupled check.
+    #[command(subcommand)]
+    Bridge(BridgeCommand),
+    /// The vehicle on its own: one simulation, a frequency sweep, its modes, hunting.
+    #[command(subcommand)]
+    Vehicle(VehicleCommand),
+    /// The fragility campaign: run, merge shards, verify, compare, replot.
+    #[command(subcommand)]
+    Campaign(CampaignCommand),
+    /// The designer's check: a bridge, a record set or a line against the fragility table.
+    Assess(assess::AssessArgs),
+    /// The device: firmware_core fed a record, its frames decoded, live SeedLink stations.
+    #[command(subcommand)]
+    Device(DeviceCommand),
+}
+
+/// `generator bridge ...`.
+#[derive(Debug, Subcommand)]
+pub enum BridgeCommand {
+    /// The equivalent SDOF (mass, stiffness, frequency) of a pier and girder.
+    Sdof(bridge_cmd::BridgeArgs),
+    /// Natural modes of the finite-element viaduct; prints the lowest lateral frequency.
+    Modes(bridge_modes::BridgeModesArgs),
+    /// Coupled train-bridge model against the decoupled SDOF method (track excitation, lift).
+    VbiCheck(vbi::VbiCheckArgs),
+}
+
+/// `generator vehicle ...`.
+#[derive(Debug, Subcommand)]
+pub enum VehicleCommand {
     /// One simulation of the vehicle on a bridge deck under a scaled ground motion.
     Simulate(vehicle_cmds::SimulateArgs),
     /// Frequency sweep of the vehicle under sinusoidal lateral rail excitation.
@@ -172,132 +195,85 @@ pub enum Command {
     Modes(vehicle_cmds::ModesArgs),
     /// Hunting critical speed on a straight, rigid track by stepping the speed.
     Hunting(vehicle_cmds::HuntingArgs),
-    /// The designer's check: a bridge, a record set or a line against the fragility table.
-    Assess(assess::AssessArgs),
-    /// Natural modes of the finite-element viaduct; prints the lowest lateral frequency.
-    BridgeModes(bridge_modes::BridgeModesArgs),
-    /// Coupled train-bridge model against the decoupled SDOF method (track excitation, lift).
-    VbiCheck(vbi::VbiCheckArgs),
+}
+
+/// `generator campaign ...`.
+#[derive(Debug, Subcommand)]
+pub enum CampaignCommand {
+    /// Runs the campaign: IDA over records x bridge frequencies, fragility, tables, plots.
+    Run(campaign::CampaignArgs),
+    /// Merges the shard folders of a sharded campaign into one campaign's outputs.
+    Merge(campaign::MergeArgs),
+    /// Full simulations of motions outside the campaign set against the table's p_f.
+    Verify(verify::VerifyArgs),
+    /// Compares the fragility of several campaigns (sensitivity to speed, irregularity...).
+    Compare(compare::CompareArgs),
+    /// Redraws a finished campaign's plots from its saved CSV files (no simulation).
+    Replot(replot::ReplotArgs),
+}
+
+/// `generator device ...`.
+#[derive(Debug, Subcommand)]
+pub enum DeviceCommand {
+    /// Streams a record through firmware_core as a device would; prints the alarm timeline.
+    Replay(replay::ReplayArgs),
+    /// Decodes a device's COBS/postcard frame stream into JSON lines.
+    Decode(decode::DecodeArgs),
+    /// SeedLink gateway: live stations through the evaluator, messages to JSON, MQTT, CAP.
+    Listen(listen::ListenArgs),
 }
 
 impl Cli {
+    /// Parses a command line (the program name first), the previous spellings of the
+    /// subcommands included ([`legacy::upgrade`]); exits with clap's message on bad usage.
+    pub fn parse_args<I, T>(args: I) -> Cli
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString>,
+    {
+        Cli::parse_from(legacy::upgrade(args.into_iter().map(Into::into).collect()))
+    }
+
+    /// As [`Cli::parse_args`], returning clap's error instead of exiting.
+    pub fn try_parse_args<I, T>(args: I) -> Result<Cli, clap::Error>
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString>,
+    {
+        Cli::try_parse_from(legacy::upgrade(args.into_iter().map(Into::into).collect()))
+    }
+
     /// Runs the chosen subcommand.
     pub fn run(self) -> Result<(), CliError> {
         match self.command {
             Command::Ims(a) => ims::run(a),
-            Command::Bridge(a) => bridge_cmd::run(a),
             Command::Spectrum(a) => spectrum::run(a),
             Command::Suite(a) => suite::run(a),
-            Command::Replay(a) => replay::run(a),
-            Command::Decode(a) => decode::run(a),
-            Command::Listen(a) => listen::run(a),
-            Command::Campaign(a) => campaign::run(a),
-            Command::Verify(a) => verify::run(a),
-            Command::Merge(a) => campaign::run_merge(a),
-            Command::Compare(a) => compare::run(a),
-            Command::Replot(a) => replot::run(a),
-            Command::Simulate(a) => vehicle_cmds::run_simulate(a),
-            Command::Sweep(a) => vehicle_cmds::run_sweep(a),
-            Command::Modes(a) => vehicle_cmds::run_modes(a),
-            Command::Hunting(a) => vehicle_cmds::run_hunting(a),
+            Command::Bridge(c) => match c {
+                BridgeCommand::Sdof(a) => bridge_cmd::run(a),
+                BridgeCommand::Modes(a) => bridge_modes::run(a),
+                BridgeCommand::VbiCheck(a) => vbi::run(a),
+            },
+            Command::Vehicle(c) => match c {
+                VehicleCommand::Simulate(a) => vehicle_cmds::run_simulate(a),
+                VehicleCommand::Sweep(a) => vehicle_cmds::run_sweep(a),
+                VehicleCommand::Modes(a) => vehicle_cmds::run_modes(a),
+                VehicleCommand::Hunting(a) => vehicle_cmds::run_hunting(a),
+            },
+            Command::Campaign(c) => match c {
+                CampaignCommand::Run(a) => campaign::run(a),
+                CampaignCommand::Merge(a) => campaign::run_merge(a),
+                CampaignCommand::Verify(a) => verify::run(a),
+                CampaignCommand::Compare(a) => compare::run(a),
+                CampaignCommand::Replot(a) => replot::run(a),
+            },
             Command::Assess(a) => assess::run(a),
-            Command::BridgeModes(a) => bridge_modes::run(a),
-            Command::VbiCheck(a) => vbi::run(a),
+            Command::Device(c) => match c {
+                DeviceCommand::Replay(a) => replay::run(a),
+                DeviceCommand::Decode(a) => decode::run(a),
+                DeviceCommand::Listen(a) => listen::run(a),
+            },
         }
-    }
-}
-
-/// How to read a miniSEED file (shared by every command that reads records).
-#[derive(Debug, Clone, Default, Args)]
-pub struct MseedArgs {
-    /// miniSEED channel: NET.STA.LOC.CHA (codes may hold * and ?, empty location as `..`)
-    /// or a channel code such as HNE or HN?.
-    #[arg(long)]
-    pub channel: Option<String>,
-    /// miniSEED gain: counts per m/s2 (for every channel read; overrides the station file).
-    #[arg(long)]
-    pub gain: Option<f64>,
-    /// miniSEED station file: lines `NET.STA.LOC.CHA GAIN` (counts per m/s2, globs allowed);
-    /// default STATIONS.txt beside the record when it exists.
-    #[arg(long)]
-    pub stations: Option<PathBuf>,
-}
-
-impl MseedArgs {
-    /// The checked options.
-    pub fn options(&self) -> Result<records::MseedOptions, ConfigError> {
-        config::mseed_options(self.channel.as_deref(), self.gain, self.stations.as_deref())
-    }
-}
-
-/// Which record to read and how, and its scaling (shared by every command that reads one).
-#[derive(Debug, Clone, Args)]
-pub struct RecordInput {
-    /// Record file (format detected) or `suite:N` (N = 1..22) for a built-in motion.
-    pub record: String,
-    /// Unit of a plain-text file's acceleration column: g, m/s2 or gal.
-    #[arg(long)]
-    pub unit: Option<String>,
-    /// Time step (s) of a single-column file (needs --unit).
-    #[arg(long)]
-    pub dt: Option<f64>,
-    /// Header lines to skip in a single-column file.
-    #[arg(long, default_value_t = 0)]
-    pub skip: usize,
-    /// Component of a multi-component file (JMA CSV: NS, EW, UD).
-    #[arg(long)]
-    pub component: Option<String>,
-    /// Scale the record to this PGA (m/s2) first.
-    #[arg(long)]
-    pub pga: Option<f64>,
-    /// miniSEED channel and gain.
-    #[command(flatten)]
-    pub mseed: MseedArgs,
-}
-
-impl RecordInput {
-    fn source(&self) -> Result<RecordSource, ConfigError> {
-        let mseed = self.mseed.options()?;
-        Ok(RecordSource::parse(
-            &self.record,
-            self.unit.as_deref(),
-            self.dt,
-            self.skip,
-            self.component.as_deref(),
-        )?
-        .with_mseed(mseed))
-    }
-    fn pga(&self) -> Result<Option<f64>, ConfigError> {
-        self.pga.map(|p| config::pga("--pga", p)).transpose()
-    }
-}
-
-/// How to read the record (shared by `ims`, `spectrum` and `simulate`), with an optional bridge.
-#[derive(Debug, Clone, Args)]
-pub struct RecordArgs {
-    /// The record and its scaling.
-    #[command(flatten)]
-    pub input: RecordInput,
-    /// Bridge SDOF frequency (Hz): adds the absolute deck motion.
-    #[arg(long)]
-    pub bridge_freq: Option<f64>,
-    /// Damping ratio of the bridge SDOF.
-    #[arg(long, default_value_t = 0.05)]
-    pub bridge_zeta: f64,
-}
-
-impl RecordArgs {
-    fn source(&self) -> Result<RecordSource, ConfigError> {
-        self.input.source()
-    }
-    fn pga(&self) -> Result<Option<f64>, ConfigError> {
-        self.input.pga()
-    }
-    fn bridge(&self) -> Result<Option<Sdof>, ConfigError> {
-        let zeta = config::damping("--bridge-zeta", self.bridge_zeta)?;
-        self.bridge_freq
-            .map(|f| config::bridge_freq("--bridge-freq", f).map(|f| Sdof::from_frequency(f, zeta)))
-            .transpose()
     }
 }
 
@@ -313,29 +289,6 @@ fn load_scaled(source: &RecordSource, pga: Option<f64>) -> Result<(Record, f64),
     })
 }
 
-/// Output format flags shared by several commands.
-#[derive(Debug, Clone, Copy, Args)]
-pub struct FormatArgs {
-    /// Print JSON instead of a table.
-    #[arg(long, conflicts_with = "csv")]
-    pub json: bool,
-    /// Print CSV instead of a table.
-    #[arg(long)]
-    pub csv: bool,
-}
-
-impl FormatArgs {
-    fn format(&self) -> OutputFormat {
-        if self.json {
-            OutputFormat::Json
-        } else if self.csv {
-            OutputFormat::Csv
-        } else {
-            OutputFormat::Table
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -348,7 +301,7 @@ mod tests {
 
     #[test]
     fn parses_the_documented_examples() {
-        let c = Cli::try_parse_from([
+        let c = Cli::try_parse_args([
             "generator",
             "ims",
             "suite:3",
@@ -360,11 +313,146 @@ mod tests {
         ])
         .unwrap();
         assert!(matches!(c.command, Command::Ims(_)));
-        let c = Cli::try_parse_from(["generator", "bridge", "--height", "10,20"]).unwrap();
+        let c =
+            Cli::try_parse_args(["generator", "bridge", "sdof", "--pier-height", "10,20"]).unwrap();
         match c.command {
-            Command::Bridge(b) => assert_eq!(b.height, vec![10.0, 20.0]),
-            _ => panic!(),
+            Command::Bridge(BridgeCommand::Sdof(b)) => assert_eq!(b.height, vec![10.0, 20.0]),
+            other => panic!("{other:?}"),
         }
-        assert!(Cli::try_parse_from(["generator", "ims", "x", "--json", "--csv"]).is_err());
+        // JSON and CSV cannot both go to standard output
+        let c = Cli::try_parse_args(["generator", "ims", "suite:3", "--json", "--csv"]).unwrap();
+        match c.command {
+            Command::Ims(a) => assert_eq!(a.format.outputs(), Err(ConfigError::StdoutTwice)),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn previous_spellings_parse_to_the_same_arguments() {
+        let debug = |args: &[&str]| format!("{:?}", Cli::try_parse_args(args).unwrap());
+        for (old, new) in [
+            (
+                &[
+                    "generator",
+                    "bridge",
+                    "--height",
+                    "10,20",
+                    "--freq",
+                    "2",
+                    "--zeta",
+                    "0.04",
+                ][..],
+                &[
+                    "generator",
+                    "bridge",
+                    "sdof",
+                    "--pier-height",
+                    "10,20",
+                    "--bridge-freq",
+                    "2",
+                    "--bridge-zeta",
+                    "0.04",
+                ][..],
+            ),
+            (
+                &[
+                    "generator",
+                    "campaign",
+                    "--freqs",
+                    "1,2.5",
+                    "--damping",
+                    "0.03",
+                ],
+                &[
+                    "generator",
+                    "campaign",
+                    "run",
+                    "--bridge-freq",
+                    "1,2.5",
+                    "--bridge-zeta",
+                    "0.03",
+                ],
+            ),
+            (
+                &[
+                    "generator",
+                    "vbi-check",
+                    "--speed-kmh",
+                    "250",
+                    "--zeta",
+                    "0.02",
+                ],
+                &[
+                    "generator",
+                    "bridge",
+                    "vbi-check",
+                    "--speed",
+                    "250",
+                    "--bridge-zeta",
+                    "0.02",
+                ],
+            ),
+            (
+                &["generator", "hunting", "--speeds", "100:200:50"],
+                &["generator", "vehicle", "hunting", "--speed", "100:200:50"],
+            ),
+            (
+                &["generator", "simulate", "suite:1", "--irregularity"],
+                &[
+                    "generator",
+                    "vehicle",
+                    "simulate",
+                    "suite:1",
+                    "--irregularity",
+                    "german-low",
+                ],
+            ),
+            (
+                &[
+                    "generator",
+                    "verify",
+                    "--records",
+                    "r",
+                    "--freqs",
+                    "2",
+                    "--pgas",
+                    "3",
+                ],
+                &[
+                    "generator",
+                    "campaign",
+                    "verify",
+                    "--records",
+                    "r",
+                    "--bridge-freq",
+                    "2",
+                    "--pga",
+                    "3",
+                ],
+            ),
+            (
+                &[
+                    "generator",
+                    "replay",
+                    "suite:1",
+                    "--bridge-freq",
+                    "2",
+                    "--heartbeat-s",
+                    "1",
+                ],
+                &[
+                    "generator",
+                    "device",
+                    "replay",
+                    "suite:1",
+                    "--bridge-freq",
+                    "2",
+                    "--heartbeat",
+                    "1",
+                ],
+            ),
+        ] {
+            assert_eq!(debug(old), debug(new), "{old:?}");
+        }
     }
 }

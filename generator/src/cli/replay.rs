@@ -1,4 +1,4 @@
-//! `generator replay`: a record streamed through firmware_core as a device would run it.
+//! `generator device replay`: a record streamed through firmware_core as a device would run it.
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
@@ -20,19 +20,19 @@ pub enum SensorMode {
     Ground,
 }
 
-/// Arguments of `generator replay`.
+/// Arguments of `generator device replay`.
 #[derive(Debug, Args)]
 #[command(after_help = "Examples:\n  \
-generator replay ../shared/records/fema-p695-far-field/RSN1111_KOBE_NIS000.AT2 --bridge-freq 2.9 --pga 4 --plot kobe.svg\n  \
-generator replay suite:5 --bridge-freq 2 --mode ground --rate 200 --counts-scale 0.01 --clip 3 --frames f.bin\n  \
-generator replay ../shared/records/fema-p695-far-field/RSN1111_KOBE_NIS000.AT2 --second-component pair --azimuth 30 --mode ground --bridge-freq 2.9 --pga 4 --start-utc 2027-01-15T08:00:00Z --heartbeat-s 1\n\n\
+generator device replay ../shared/records/fema-p695-far-field/RSN1111_KOBE_NIS000.AT2 --bridge-freq 2.9 --pga 4 --plot kobe.svg\n  \
+generator device replay suite:5 --bridge-freq 2 --mode ground --rate 200 --counts-scale 0.01 --clip 3 --frames f.bin\n  \
+generator device replay ../shared/records/fema-p695-far-field/RSN1111_KOBE_NIS000.AT2 --second-component pair --azimuth 30 --mode ground --bridge-freq 2.9 --pga 4 --start-utc 2027-01-15T08:00:00Z --heartbeat 1\n\n\
 Two components: --second-component names the other horizontal component of the record's pair (a file, or \
 `pair`: the row of the record folder's MANIFEST.csv with the same `No`); the components' axis azimuths \
 come from the names (PEER NGA: NIS000, NIS090) or --component-azimuths; --azimuth is the bridge's \
 transverse direction (degrees clockwise from north) or `unknown` (ground mode: the evaluator bounds the SI \
 at every azimuth). --start-utc gives the first sample's UTC (ISO 8601 ending in Z, or microseconds since \
-the epoch) and --heartbeat-s the heartbeat period; the receiver treats no heartbeat for 2 periods as a fault \
-(`generator decode --max-silence`).\n\n\
+the epoch) and --heartbeat the heartbeat period; the receiver treats no heartbeat for 2 periods as a fault \
+(`generator device decode --max-silence`).\n\n\
 The timeline lists every message decoded back from the COBS/postcard frame stream. \
 CSV columns: t_s, input_mps2 (the sensor's signal), counts, si_m, p_f, level, faults (bit set). \
 Without --table the baked table tables/derailment_fragility.drft is used.")]
@@ -55,14 +55,14 @@ pub struct ReplayArgs {
     /// Quiet tail (noise of -1, 0, +1 counts) appended after the record (s); default quiet + 1 s.
     #[arg(long)]
     pub tail: Option<f64>,
-    /// Print the timeline as JSON lines (as `generator decode` does) instead of a table.
+    /// Print the timeline as JSON lines (as `generator device decode` does) instead of a table.
     #[arg(long)]
     pub json: bool,
     /// SVG plot: acceleration, running SI and p_f over time.
-    #[arg(long)]
+    #[arg(long, value_name = "PATH")]
     pub plot: Option<PathBuf>,
-    /// Per-sample CSV.
-    #[arg(long)]
+    /// Per-sample CSV (`-`: standard output).
+    #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
     /// Write the device's frame stream (COBS bytes) to this file.
     #[arg(long)]
@@ -121,8 +121,8 @@ pub struct DeviceArgs {
     /// check (s, > 0 and at least 16 samples).
     #[arg(long, default_value_t = DetectorConfig::default().stuck_s)]
     pub stuck: f64,
-    /// Heartbeat period, s (at least one sample): a heartbeat round every that many samples.
-    #[arg(long)]
+    /// Heartbeat period (s, at least one sample): a heartbeat round every that many samples.
+    #[arg(long = "heartbeat", value_name = "HEARTBEAT", alias = "heartbeat-s")]
     pub heartbeat_s: Option<f64>,
 }
 
@@ -167,7 +167,7 @@ impl DeviceArgs {
         cfg.detector.fault_hold_s = quiet;
         cfg.tail_s = replay::default_tail_s(quiet);
         if let Some(h) = self.heartbeat_s {
-            let h = config::in_range("--heartbeat-s", h, 1.0 / rate, MAX_HEARTBEAT_S, "s")?;
+            let h = config::in_range("--heartbeat", h, 1.0 / rate, MAX_HEARTBEAT_S, "s")?;
             cfg.heartbeat_samples = ((h * rate).round() as u32).max(1);
         }
         Ok(cfg)
@@ -461,13 +461,13 @@ pub fn run(a: ReplayArgs) -> Result<(), CliError> {
 #[cfg(test)]
 mod tests {
     use super::SensorMode;
-    use crate::cli::{Cli, Command};
-    use clap::Parser;
+    use crate::cli::{Cli, Command, DeviceCommand};
 
     #[test]
     fn replay_and_decode_parse_their_documented_options() {
-        let c = Cli::try_parse_from([
+        let c = Cli::try_parse_args([
             "generator",
+            "device",
             "replay",
             "suite:5",
             "--bridge-freq",
@@ -483,7 +483,7 @@ mod tests {
         ])
         .unwrap();
         match c.command {
-            Command::Replay(a) => {
+            Command::Device(DeviceCommand::Replay(a)) => {
                 assert_eq!(a.mode, SensorMode::Ground);
                 assert_eq!(a.rate, 200.0);
                 assert_eq!(a.device.counts_scale, 0.01);
@@ -492,12 +492,16 @@ mod tests {
             other => panic!("{other:?}"),
         }
         assert!(
-            Cli::try_parse_from(["generator", "replay", "suite:5"]).is_err(),
+            Cli::try_parse_args(["generator", "device", "replay", "suite:5"]).is_err(),
             "--bridge-freq is required"
         );
-        assert!(Cli::try_parse_from(["generator", "decode", "f.bin", "--rate", "100"]).is_ok());
-        let c = Cli::try_parse_from([
+        assert!(
+            Cli::try_parse_args(["generator", "device", "decode", "f.bin", "--rate", "100"])
+                .is_ok()
+        );
+        let c = Cli::try_parse_args([
             "generator",
+            "device",
             "replay",
             "r.AT2",
             "--bridge-freq",
@@ -510,12 +514,12 @@ mod tests {
             "-90,0",
             "--start-utc",
             "2027-01-15T08:00:00Z",
-            "--heartbeat-s",
+            "--heartbeat",
             "0.5",
         ])
         .unwrap();
         match c.command {
-            Command::Replay(a) => {
+            Command::Device(DeviceCommand::Replay(a)) => {
                 assert_eq!(a.azimuth.as_deref(), Some("-30"));
                 assert_eq!(a.component_azimuths.as_deref(), Some("-90,0"));
                 assert_eq!(a.second_component.as_deref(), Some("pair"));
@@ -523,8 +527,14 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
-        assert!(
-            Cli::try_parse_from(["generator", "decode", "f.bin", "--max-silence", "2"]).is_ok()
-        );
+        assert!(Cli::try_parse_args([
+            "generator",
+            "device",
+            "decode",
+            "f.bin",
+            "--max-silence",
+            "2"
+        ])
+        .is_ok());
     }
 }

@@ -1,15 +1,15 @@
-//! `generator replot`: redraws a finished campaign's plots from its saved CSV files.
+//! `generator campaign replot`: redraws a finished campaign's plots from its saved CSV files.
 
 use super::CliError;
 use crate::products::replot::{replot, PlotKind};
 use clap::Args;
 use std::path::PathBuf;
 
-/// Arguments of `generator replot`.
+/// Arguments of `generator campaign replot`.
 #[derive(Debug, Args)]
 pub struct ReplotArgs {
     /// A campaign output folder (fragility.csv, cv.csv, pairs.csv, ida.csv, campaign.json), a
-    /// campaign's criteria/ folder (comparison.csv) or a folder of `generator verify` CSVs; the
+    /// campaign's criteria/ folder (comparison.csv) or a folder of `generator campaign verify` CSVs; the
     /// plots are written beside their CSVs.
     pub dir: PathBuf,
     /// Only these plots (comma-separated); default: every plot the folder has the files for.
@@ -20,7 +20,7 @@ pub struct ReplotArgs {
     pub table: Option<PathBuf>,
 }
 
-/// Runs `generator replot`.
+/// Runs `generator campaign replot`.
 pub fn run(a: ReplotArgs) -> Result<(), CliError> {
     let done = replot(&a.dir, &a.only, a.table.as_deref())?;
     for p in &done.written {

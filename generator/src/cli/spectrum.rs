@@ -13,8 +13,13 @@ pub struct SpectrumArgs {
     /// The record.
     #[command(flatten)]
     pub record: RecordArgs,
-    /// Damping ratio of the spectrum.
-    #[arg(long, default_value_t = 0.05)]
+    /// Damping ratio of the spectrum's oscillators.
+    #[arg(
+        long = "spectrum-zeta",
+        value_name = "SPECTRUM_ZETA",
+        alias = "zeta",
+        default_value_t = 0.05
+    )]
     pub zeta: f64,
     /// First period (s).
     #[arg(long, default_value_t = 0.05)]
@@ -25,11 +30,11 @@ pub struct SpectrumArgs {
     /// Period step (s).
     #[arg(long, default_value_t = 0.01)]
     pub t_step: f64,
-    /// CSV output file (default: standard output).
-    #[arg(long)]
+    /// CSV output file (default or `-`: standard output).
+    #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
     /// SVG plot file.
-    #[arg(long)]
+    #[arg(long, value_name = "PATH")]
     pub plot: Option<PathBuf>,
 }
 
@@ -39,7 +44,7 @@ pub fn run(a: SpectrumArgs) -> Result<(), CliError> {
         source: a.record.source()?,
         pga: a.record.pga()?,
         bridge: a.record.bridge()?,
-        zeta: config::damping("--zeta", a.zeta)?,
+        zeta: config::damping("--spectrum-zeta", a.zeta)?,
         periods: config::period_range(a.t_min, a.t_max, a.t_step)?,
         csv: a.csv,
         plot: a.plot,

@@ -1,4 +1,4 @@
-//! `generator vbi-check`: the coupled train-bridge model against the decoupled SDOF method.
+//! `generator bridge vbi-check`: the coupled train-bridge model against the decoupled SDOF method.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -18,11 +18,11 @@ use crate::vbi::check::{
 use crate::vbi::{VbiConfig, VbiError};
 use crate::vehicle::{default_contact, Prepared, Vehicle};
 
-/// Arguments of `generator vbi-check`.
+/// Arguments of `generator bridge vbi-check`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Example:\n  generator vbi-check --pga 1,2,3,4 --out vbi-check\n  \
-generator vbi-check --spans 8 --cars 2 --duration 5 --pga 3\n\n\
+    after_help = "Example:\n  generator bridge vbi-check --pga 1,2,3,4 --out vbi-check\n  \
+generator bridge vbi-check --spans 8 --cars 2 --duration 5 --pga 3\n\n\
 Runs the 8-car train at 300 km/h over the finite-element viaduct under the record (lateral, \
 uniform at the pier bases), and one car on the decoupled SDOF deck of the same pier height, \
 once on the girder deck and once on the rail-level deck (rolling with the pier top); \
@@ -45,8 +45,13 @@ pub struct VbiCheckArgs {
     /// Cars in the train.
     #[arg(long, default_value_t = 8)]
     pub cars: usize,
-    /// Speed (km/h).
-    #[arg(long, default_value_t = 300.0)]
+    /// Train speed (km/h).
+    #[arg(
+        long = "speed",
+        value_name = "SPEED",
+        alias = "speed-kmh",
+        default_value_t = 300.0
+    )]
     pub speed_kmh: f64,
     /// Simulated duration from the record's start (s); the train must stay on the bridge.
     #[arg(long, default_value_t = 20.0)]
@@ -71,7 +76,7 @@ pub struct VbiCheckArgs {
 /// Runs the check.
 pub fn run(a: VbiCheckArgs) -> Result<(), CliError> {
     use crate::cli::config::{duration_s, in_range, pga, positive, speed_kmh};
-    speed_kmh("--speed-kmh", a.speed_kmh)?;
+    speed_kmh("--speed", a.speed_kmh)?;
     duration_s("--duration", a.duration)?;
     in_range("--cars", a.cars as f64, 1.0, 64.0, "cars")?;
     in_range(

@@ -1,10 +1,10 @@
-//! `generator simulate`, `generator sweep`, `generator modes`, `generator hunting`: the
-//! vehicle-track simulator on its own.
+//! `generator vehicle simulate|sweep|modes|hunting`: the vehicle-track simulator on its own.
 
+use super::args::{IrregularityArgs, VehicleArgs};
 use super::{write_err, CliError, RecordArgs};
 use crate::bridge;
 use crate::plots::{grid_charts, line_chart, Chart, Series};
-use crate::track::irregularity::{GermanLevel, IrregularitySettings, TrackIrregularity};
+use crate::track::irregularity::TrackIrregularity;
 use crate::track::TrackParams;
 use crate::vehicle::modes::{modes, track_matrices, write_modes_csv};
 use crate::vehicle::sweep::{
@@ -57,7 +57,7 @@ fn vehicle_err(e: crate::vehicle::VehicleError) -> CliError {
     CliError::Run(crate::campaign::run::RunError::Vehicle(e))
 }
 
-/// Arguments of `generator simulate`.
+/// Arguments of `generator vehicle simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The ground motion, its scaling (--pga) and the bridge (--bridge-freq, --bridge-zeta).
@@ -69,16 +69,12 @@ pub struct SimulateArgs {
     /// Train speed (km/h).
     #[arg(long, default_value_t = 300.0)]
     pub speed: f64,
-    /// Vehicle parameter set or JSON file.
-    #[arg(long, default_value = "crh380a")]
-    pub vehicle: String,
-    /// Wheel profile: `lma-cone` (1:40 cone up to the nominal circle) or `lma-fitted` (fitted
-    /// to the digitised LMA wheel)
-    #[arg(long, default_value = crate::contact::DEFAULT_WHEEL.name())]
-    pub wheel: crate::contact::Wheel,
-    /// Track irregularity from the German low-disturbance spectra.
-    #[arg(long)]
-    pub irregularity: bool,
+    /// The vehicle and its wheel.
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    /// Track irregularity.
+    #[command(flatten)]
+    pub irregularity: IrregularityArgs,
     /// Keep simulating after a wheel lifts 28 mm (default: stop there).
     #[arg(long)]
     pub no_stop: bool,
@@ -87,7 +83,7 @@ pub struct SimulateArgs {
     pub out: PathBuf,
 }
 
-/// Runs `generator simulate`.
+/// Runs `generator vehicle simulate`.
 pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
     let source = a.record.source()?;
     let pga = a.record.pga()?;
@@ -113,16 +109,13 @@ pub fn run_simulate(a: SimulateArgs) -> Result<(), CliError> {
             )))
         }
     };
-    let v = vehicle(&a.vehicle)?;
-    let c = contact(a.wheel)?;
+    let v = vehicle(&a.vehicle.vehicle)?;
+    let c = contact(a.vehicle.wheel)?;
     let speed = a.speed / 3.6;
     let prepared = Prepared::new(&v, &track, &c, speed).map_err(vehicle_err)?;
-    let irr = a.irregularity.then(|| {
+    let irr = a.irregularity.irregularity.settings().map(|s| {
         Arc::new(TrackIrregularity::synthesise(
-            &IrregularitySettings {
-                level: GermanLevel::Low,
-                ..Default::default()
-            },
+            &s,
             speed * (r.duration() + 2.0) + 60.0,
             0.25,
         ))
@@ -362,25 +355,26 @@ fn criteria_plot(
     Ok(())
 }
 
-/// Arguments of `generator sweep`.
+/// Arguments of `generator vehicle sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// Train speed (km/h).
     #[arg(long, default_value_t = 300.0)]
     pub speed: f64,
-    /// Vehicle parameter set or JSON file.
-    #[arg(long, default_value = "crh380a")]
-    pub vehicle: String,
-    /// Wheel profile: `lma-cone` (1:40 cone up to the nominal circle) or `lma-fitted` (fitted
-    /// to the digitised LMA wheel)
-    #[arg(long, default_value = crate::contact::DEFAULT_WHEEL.name())]
-    pub wheel: crate::contact::Wheel,
+    /// The vehicle and its wheel.
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
     /// Lateral rail acceleration amplitude (m/s²); at 1 m/s² the default car's stoppers engage
     /// near its rocking frequency without derailing it.
     #[arg(long, default_value_t = 1.0)]
     pub amplitude: f64,
-    /// Frequencies (Hz): `start:stop:step` or a comma list.
-    #[arg(long, default_value = "0.3:1.0:0.02")]
+    /// Excitation frequencies (Hz): `start:stop:step` or a comma list.
+    #[arg(
+        long = "excitation-freq",
+        value_name = "EXCITATION_FREQ",
+        alias = "freqs",
+        default_value = "0.3:1.0:0.02"
+    )]
     pub freqs: String,
     /// Cycles over which the amplitude is ramped in.
     #[arg(long, default_value_t = 3.0)]
@@ -396,7 +390,7 @@ pub struct SweepArgs {
     pub out: PathBuf,
 }
 
-/// Runs `generator sweep`.
+/// Runs `generator vehicle sweep`.
 pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
     speed_kmh("--speed", a.speed)?;
     crate::cli::config::pga("--amplitude", a.amplitude)?;
@@ -411,8 +405,8 @@ pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
             "need --ramp-cycles >= 0, --settle-cycles >= 0 and --measure-cycles >= 5 (fewer than 1000 cycles in all)".into(),
         ));
     }
-    let v = vehicle(&a.vehicle)?;
-    let c = contact(a.wheel)?;
+    let v = vehicle(&a.vehicle.vehicle)?;
+    let c = contact(a.vehicle.wheel)?;
     let p = Prepared::new(&v, &TrackParams::default(), &c, a.speed / 3.6).map_err(vehicle_err)?;
     let cfg = SweepConfig {
         acc_amplitude: a.amplitude,
@@ -506,16 +500,12 @@ pub fn run_sweep(a: SweepArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Arguments of `generator modes`.
+/// Arguments of `generator vehicle modes`.
 #[derive(Debug, Args)]
 pub struct ModesArgs {
-    /// Vehicle parameter set or JSON file.
-    #[arg(long, default_value = "crh380a")]
-    pub vehicle: String,
-    /// Wheel profile: `lma-cone` (1:40 cone up to the nominal circle) or `lma-fitted` (fitted
-    /// to the digitised LMA wheel)
-    #[arg(long, default_value = crate::contact::DEFAULT_WHEEL.name())]
-    pub wheel: crate::contact::Wheel,
+    /// The vehicle and its wheel.
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
     /// Train speed (km/h) for the linearisation.
     #[arg(long, default_value_t = 300.0)]
     pub speed: f64,
@@ -527,19 +517,19 @@ pub struct ModesArgs {
     /// against it).
     #[arg(long, default_value = "open", value_parser = ["open", "closed"])]
     pub stopper: String,
-    /// Write all modes and shapes as CSV.
-    #[arg(long)]
+    /// Write all modes and shapes as CSV (`-`: standard output).
+    #[arg(long, value_name = "PATH")]
     pub csv: Option<PathBuf>,
 }
 
-/// Runs `generator modes`.
+/// Runs `generator vehicle modes`.
 pub fn run_modes(a: ModesArgs) -> Result<(), CliError> {
     speed_kmh("--speed", a.speed)?;
-    let mut v = vehicle(&a.vehicle)?;
+    let mut v = vehicle(&a.vehicle.vehicle)?;
     if a.stopper == "closed" {
         v = v.with_stopper_closed();
     }
-    let c = contact(a.wheel)?;
+    let c = contact(a.vehicle.wheel)?;
     let p = Prepared::new(&v, &TrackParams::default(), &c, a.speed / 3.6).map_err(vehicle_err)?;
     let sys = track_matrices(&p);
     let ms = modes(&sys);
@@ -575,25 +565,27 @@ pub fn run_modes(a: ModesArgs) -> Result<(), CliError> {
         );
     }
     if let Some(path) = &a.csv {
-        let f = std::fs::File::create(path).map_err(write_err(path))?;
-        write_modes_csv(&ms, &sys.names, std::io::BufWriter::new(f)).map_err(write_err(path))?;
+        let mut buf = Vec::new();
+        write_modes_csv(&ms, &sys.names, &mut buf).map_err(write_err(path))?;
+        super::emit(Some(path), &String::from_utf8_lossy(&buf))?;
         println!("mode shapes written to {}", path.display());
     }
     Ok(())
 }
 
-/// Arguments of `generator hunting`.
+/// Arguments of `generator vehicle hunting`.
 #[derive(Debug, Args)]
 pub struct HuntingArgs {
-    /// Vehicle parameter set or JSON file.
-    #[arg(long, default_value = "crh380a")]
-    pub vehicle: String,
-    /// Wheel profile: `lma-cone` (1:40 cone up to the nominal circle) or `lma-fitted` (fitted
-    /// to the digitised LMA wheel)
-    #[arg(long, default_value = crate::contact::DEFAULT_WHEEL.name())]
-    pub wheel: crate::contact::Wheel,
-    /// Speeds tried (km/h): start:stop:step.
-    #[arg(long, default_value = "200:600:50")]
+    /// The vehicle and its wheel.
+    #[command(flatten)]
+    pub vehicle: VehicleArgs,
+    /// Train speeds tried (km/h): `start:stop:step` or a comma list.
+    #[arg(
+        long = "speed",
+        value_name = "SPEED",
+        alias = "speeds",
+        default_value = "200:600:50"
+    )]
     pub speeds: String,
     /// Initial lateral displacement of the leading wheelset (m).
     #[arg(long, default_value_t = 0.003)]
@@ -603,17 +595,17 @@ pub struct HuntingArgs {
     pub duration: f64,
 }
 
-/// Runs `generator hunting`.
+/// Runs `generator vehicle hunting`.
 pub fn run_hunting(a: HuntingArgs) -> Result<(), CliError> {
     let speeds = super::campaign::parse_freqs(&a.speeds)
         .map_err(|e| CliError::Run(crate::campaign::run::RunError::Invalid(e)))?;
     for s in &speeds {
-        speed_kmh("--speeds", *s)?;
+        speed_kmh("--speed", *s)?;
     }
     crate::cli::config::in_range("--disturbance", a.disturbance, 0.0, 0.1, "m")?;
     crate::cli::config::duration_s("--duration", a.duration)?;
-    let v = vehicle(&a.vehicle)?;
-    let c = contact(a.wheel)?;
+    let v = vehicle(&a.vehicle.vehicle)?;
+    let c = contact(a.vehicle.wheel)?;
     let ms: Vec<f64> = speeds.iter().map(|s| s / 3.6).collect();
     let r = hunting_critical_speed(&v, &c, &ms, a.disturbance, a.duration).map_err(vehicle_err)?;
     for run in &r.runs {

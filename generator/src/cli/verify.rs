@@ -1,4 +1,4 @@
-//! `generator verify`: full simulations against the baked table's p_f.
+//! `generator campaign verify`: full simulations against the baked table's p_f.
 
 use super::{write_err, CliError};
 use crate::campaign::run::RunError;
@@ -7,7 +7,7 @@ use crate::records::{self, ComponentChoice};
 use clap::Args;
 use std::path::PathBuf;
 
-/// Arguments of `generator verify`.
+/// Arguments of `generator campaign verify`.
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
     /// Folder of records not in the campaign set (MANIFEST.csv or record files), e.g.
@@ -21,11 +21,21 @@ pub struct VerifyArgs {
     /// Baked table (JSON mirror).
     #[arg(long, default_value = "tables/derailment_fragility.json")]
     pub table: PathBuf,
-    /// Bridge frequencies (Hz): start:stop:step or a comma list.
-    #[arg(long, default_value = "1,2,3,4")]
+    /// Bridge frequencies (Hz): `start:stop:step` or a comma list.
+    #[arg(
+        long = "bridge-freq",
+        value_name = "BRIDGE_FREQ",
+        alias = "freqs",
+        default_value = "1,2,3,4"
+    )]
     pub freqs: String,
     /// PGAs (m/s²), a comma list; `recorded` runs each record as recorded.
-    #[arg(long, default_value = "2,4,6,8,10")]
+    #[arg(
+        long = "pga",
+        value_name = "PGA",
+        alias = "pgas",
+        default_value = "2,4,6,8,10"
+    )]
     pub pgas: String,
     /// Train speed (km/h).
     #[arg(long, default_value_t = 300.0)]
@@ -45,7 +55,7 @@ fn invalid(m: String) -> CliError {
     CliError::Run(RunError::Invalid(m))
 }
 
-/// Runs `generator verify`.
+/// Runs `generator campaign verify`.
 pub fn run(a: VerifyArgs) -> Result<(), CliError> {
     let freqs = super::campaign::parse_freqs(&a.freqs).map_err(invalid)?;
     let pgas = if a.pgas.trim() == "recorded" {
@@ -54,10 +64,10 @@ pub fn run(a: VerifyArgs) -> Result<(), CliError> {
         Some(super::campaign::parse_freqs(&a.pgas).map_err(invalid)?)
     };
     for f in &freqs {
-        crate::cli::config::bridge_freq("--freqs", *f)?;
+        crate::cli::config::bridge_freq("--bridge-freq", *f)?;
     }
     for p in pgas.iter().flatten() {
-        crate::cli::config::pga("--pgas", *p)?;
+        crate::cli::config::pga("--pga", *p)?;
     }
     crate::cli::config::in_range(
         "--speed",

@@ -256,7 +256,7 @@ pub fn default_tail_s(quiet_s: f64) -> f64 {
 }
 
 impl ReplayConfig {
-    /// Defaults of `generator replay`, firmware_core's ([`DEFAULT_RATE_HZ`],
+    /// Defaults of `generator device replay`, firmware_core's ([`DEFAULT_RATE_HZ`],
     /// [`DEFAULT_LSB_MPS2`], [`DEFAULT_FULL_SCALE_COUNTS`], [`Levels::default`],
     /// [`DetectorConfig::default`]): 100 Hz, LSB 1e-4 m/s², 392 266 counts (4 g), caution 0.1,
     /// stop 0.5, trigger 0.05 m/s², quiet 10 s, stuck 2 s, offset limit 0.2 m/s² with a 30 s

@@ -1,4 +1,4 @@
-//! `generator replot DIR`: redraws a finished campaign's plots from the CSV files it saved,
+//! `generator campaign replot DIR`: redraws a finished campaign's plots from the CSV files it saved,
 //! without running a simulation.
 //!
 //! | plot | drawn from |
@@ -8,7 +8,7 @@
 //! | `si_critical.svg` | `pairs.csv` (column `SI_d`, `censored`) and `fragility.csv` (mean SI_L; the rule is refitted to it as the campaign does) |
 //! | `ida.svg` | `ida.csv` and `campaign.json` (the criterion) |
 //! | `critical_si.svg` | `comparison.csv` (a campaign's `criteria/` folder) |
-//! | `NAME.svg` | `NAME.csv` of `generator verify` (header `record,f_hz,pga_mps2,deck_si_m,...`) and the table given with `--table` |
+//! | `NAME.svg` | `NAME.csv` of `generator campaign verify` (header `record,f_hz,pga_mps2,deck_si_m,...`) and the table given with `--table` |
 //!
 //! The CSVs hold every value with its shortest round-trip decimal, so the plots redrawn from a
 //! campaign's folder are those the campaign drew. A plot whose files are missing is skipped
@@ -68,7 +68,7 @@ pub enum PlotKind {
     Ida,
     /// `critical_si.svg` of a `criteria/` folder.
     Criteria,
-    /// The cloud map of each `generator verify` CSV.
+    /// The cloud map of each `generator campaign verify` CSV.
     Verify,
 }
 
@@ -365,7 +365,7 @@ fn read_comparison(csv: &Csv) -> Result<Vec<CriterionAlphas>, ReplotError> {
     Ok(per)
 }
 
-/// The points of a `generator verify` CSV on the table's cloud map (D: derailed). A row whose
+/// The points of a `generator campaign verify` CSV on the table's cloud map (D: derailed). A row whose
 /// p_f differs from the table's at its (f, SI) means the table is not the one verified: an
 /// error.
 fn verify_points(
@@ -406,7 +406,7 @@ fn verify_points(
     Ok(out)
 }
 
-/// Is `path` a `generator verify` CSV (by its header)?
+/// Is `path` a `generator campaign verify` CSV (by its header)?
 fn is_verify_csv(path: &Path) -> bool {
     path.extension().is_some_and(|e| e == "csv")
         && std::fs::read_to_string(path)

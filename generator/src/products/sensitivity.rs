@@ -1,6 +1,6 @@
-//! Sensitivity of the fragility to the campaign's settings (`generator compare`).
+//! Sensitivity of the fragility to the campaign's settings (`generator campaign compare`).
 //!
-//! Reads the per-frequency fragility (`fragility.csv`, as written by `generator campaign`) of
+//! Reads the per-frequency fragility (`fragility.csv`, as written by `generator campaign run`) of
 //! several campaign output folders, the first one being the reference, and puts them side by
 //! side: the mean critical deck SI (SI_L), the baked median alpha (moment fit over the
 //! uncensored records), the censored maximum-likelihood median, the dispersion beta and the

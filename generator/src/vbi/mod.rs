@@ -33,7 +33,7 @@
 //! rise of each nominal rolling circle over its rail head, minus the static value; max over all
 //! cars' wheels.
 //!
-//! # Measured: the check (`generator vbi-check --pga 1,2,3,4` and `--pga 6,8`)
+//! # Measured: the check (`generator bridge vbi-check --pga 1,2,3,4` and `--pga 6,8`)
 //! Northridge (FEMA no. 1, RSN953 MUL009, first 20 s), 60 spans, h = 20 m (FE 2.869 Hz, SDOF
 //! 2.899 Hz), 8 cars at 300 km/h, H_r = 1.8 m, bridge step 1 ms. Lateral track excitation
 //! relative to the ground beneath the front and rear wheelsets of cars 1 and 8, peak FE / peak

@@ -36,7 +36,7 @@
 //! ([`FemBridge::deck_pose`]). A force `(F_y, F_z, M_x)` at `x` gives the transposed nodal loads
 //! ([`FemBridge::add_deck_load`]), so the work is consistent.
 //!
-//! # Measured (`generator bridge-modes`)
+//! # Measured (`generator bridge modes`)
 //! 60 spans, 8 elements per span, 4 per pier, h = 20 m: 4 284 equations, half-bandwidth 32;
 //! lowest lateral mode 2.869 Hz (lateral effective mass 66 %), decoupled SDOF estimate 2.899 Hz
 //! (−1.0 %); lowest in-plane modes 2.091 Hz (60 near-equal longitudinal pier modes, in-plane
