@@ -253,6 +253,54 @@ fn previous_options(mut cmd: &clap::Command, words: &[String]) -> Vec<String> {
     out
 }
 
+/// The documented commands of `text` that are not in the current grammar: an unknown
+/// subcommand or option, or a previous spelling (the commands are parsed as written, without
+/// the rewriting of the previous subcommands). Returns (commands checked, problems).
+fn problems(doc: &str, text: &str, tree: &clap::Command) -> (usize, Vec<String>) {
+    let mut checked = 0;
+    let mut bad = Vec::new();
+    for cmd in documented_commands(text) {
+        // `[a\|b]` and `[--flag value]` in a table: the first alternative, brackets dropped
+        let cmd = cmd.replace(['[', ']'], "");
+        let cmd = cmd.split("\\|").next().unwrap_or("").to_string();
+        // placeholders (`generator COMMAND`) and diagrams (`generator (std)`) are no commands
+        if !cmd.starts_with(|c: char| c.is_ascii_lowercase() || c == '-') {
+            continue;
+        }
+        let w = words(&cmd);
+        let mut argv = vec!["generator".to_string()];
+        argv.extend(w.iter().cloned());
+        if let Err(e) = Cli::try_parse_from(&argv) {
+            use clap::error::ErrorKind::*;
+            if matches!(e.kind(), InvalidSubcommand | UnknownArgument) {
+                bad.push(format!("{doc}: generator {cmd}: {}", e.kind()));
+            }
+        }
+        let previous = previous_options(tree, &w);
+        for word in &w {
+            let name = word.split('=').next().unwrap_or("");
+            if previous.iter().any(|p| p == name) {
+                bad.push(format!("{doc}: generator {cmd}: previous spelling {name}"));
+            }
+        }
+        checked += 1;
+    }
+    (checked, bad)
+}
+
+#[test]
+fn the_docs_check_finds_previous_spellings() {
+    let text = "Run `generator simulate suite:1 --pga 2` or\n\n```sh\ngenerator bridge sdof \\\n  \
+                --height 20   # a comment\ngenerator campaign run --damping 0.03\n```\n\
+                and `generator vehicle modes --count 3`, `generator COMMAND --help`.";
+    let (checked, bad) = problems("t.md", text, &Cli::command());
+    assert_eq!(checked, 4, "{bad:?}");
+    assert_eq!(bad.len(), 3, "{bad:?}");
+    assert!(bad[0].contains("--height"), "{bad:?}");
+    assert!(bad[1].contains("--damping"), "{bad:?}");
+    assert!(bad[2].contains("simulate"), "{bad:?}");
+}
+
 #[test]
 fn every_documented_command_is_in_the_current_grammar() {
     let root = workspace_root();
@@ -266,39 +314,12 @@ fn every_documented_command_is_in_the_current_grammar() {
     }
     docs.sort();
     let tree = Cli::command();
-    let mut checked = 0;
-    let mut bad = Vec::new();
+    let (mut checked, mut bad) = (0, Vec::new());
     for doc in &docs {
         let text = std::fs::read_to_string(doc).unwrap();
-        for cmd in documented_commands(&text) {
-            // `[a\|b]` and `[--flag value]` in a table: the first alternative, brackets dropped
-            let cmd = cmd.replace(['[', ']'], "");
-            let cmd = cmd.split("\\|").next().unwrap_or("").to_string();
-            if cmd.starts_with("COMMAND") {
-                continue;
-            }
-            let w = words(&cmd);
-            let mut argv = vec!["generator".to_string()];
-            argv.extend(w.iter().cloned());
-            // parsed as written, without the rewriting of the previous subcommands
-            if let Err(e) = Cli::try_parse_from(&argv) {
-                use clap::error::ErrorKind::*;
-                if matches!(e.kind(), InvalidSubcommand | UnknownArgument) {
-                    bad.push(format!("{}: generator {cmd}: {}", doc.display(), e.kind()));
-                }
-            }
-            let previous = previous_options(&tree, &w);
-            for word in &w {
-                let name = word.split('=').next().unwrap_or("");
-                if previous.iter().any(|p| p == name) {
-                    bad.push(format!(
-                        "{}: generator {cmd}: previous spelling {name}",
-                        doc.display()
-                    ));
-                }
-            }
-            checked += 1;
-        }
+        let (n, b) = problems(&doc.display().to_string(), &text, &tree);
+        checked += n;
+        bad.extend(b);
     }
     assert!(checked > 60, "only {checked} commands found in the docs");
     assert!(bad.is_empty(), "{}", bad.join("\n"));
