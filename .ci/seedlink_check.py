@@ -2,7 +2,7 @@
 
 EarthScope's `seedlink-client` (PyPI) reads the SeedLink server the test starts; its
 miniSEED records are decoded by libmseed (through `pymseed`), so neither the SeedLink side
-nor the decoding shares code with `generator listen` (seedlink-rs-client and the generator's
+nor the decoding shares code with `generator device listen` (seedlink-rs-client and the generator's
 own miniSEED reader).
 
     seedlink_check.py collect HOST:PORT NET_STA SEL[,SEL] OUT.jsonl [--until-closed]
