@@ -73,7 +73,8 @@ free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",
 # wait_for FILE COMMAND...: until COMMAND succeeds (a 40 s guard against a hang)
 wait_for() {
   local what=$1; shift
-  for _ in $(seq 400); do "$@" && return 0; sleep 0.1; done
+  # the probe's own complaints (a file not written yet) are not news: only the timeout is
+  for _ in $(seq 400); do "$@" 2>/dev/null && return 0; sleep 0.1; done
   fail "timed out waiting for $what"
 }
 
