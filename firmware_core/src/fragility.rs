@@ -95,33 +95,67 @@ pub struct Fragility {
     pub beta: f64,
 }
 
+/// Where a frequency lies in a table: the entries around it and the weight of the upper one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bracket {
+    /// Index of the lower entry.
+    pub lower: usize,
+    /// Index of the upper entry (equal to `lower` at the first entry).
+    pub upper: usize,
+    /// Weight of the upper entry, `u = (f - f_lower)/(f_upper - f_lower)` (0 at the first entry).
+    pub u: f64,
+}
+
+/// Tolerance (Hz) within which a frequency equals the table's first frequency.
+pub const FIRST_ENTRY_TOL_HZ: f64 = 1e-9;
+
 impl Fragility {
-    /// Interpolates `ln α` and `β` linearly in `f_hz` between the table entries around it.
-    /// Exact at a table frequency; `FrequencyOutsideTable` outside `[f_first, f_last]`.
-    pub fn at(table: &Table, f_hz: f64) -> Result<Self, Error> {
+    /// The entries around `f_hz`: the first entry within [`FIRST_ENTRY_TOL_HZ`], else the first
+    /// interval `[f_i, f_i+1]` (inclusive) holding it; `FrequencyOutsideTable` outside
+    /// `[f_first, f_last]` or for a non-finite `f_hz`.
+    pub fn bracket(table: &Table, f_hz: f64) -> Result<Bracket, Error> {
         let e = &table.entries;
         let first = e.first().ok_or(Error::TableEntries)?;
         if !f_hz.is_finite() {
             return Err(Error::FrequencyOutsideTable);
         }
-        if (f_hz - f64::from(first.f_hz)).abs() <= 1e-9 {
-            return Ok(Self::from_entry(first.ln_alpha, first.beta));
+        if (f_hz - f64::from(first.f_hz)).abs() <= FIRST_ENTRY_TOL_HZ {
+            return Ok(Bracket {
+                lower: 0,
+                upper: 0,
+                u: 0.0,
+            });
         }
-        for pair in e.windows(2) {
+        for (i, pair) in e.windows(2).enumerate() {
             if let [lo, hi] = pair {
                 let (f0, f1) = (f64::from(lo.f_hz), f64::from(hi.f_hz));
                 if f_hz >= f0 && f_hz <= f1 {
-                    let u = (f_hz - f0) / (f1 - f0);
-                    let la = f64::from(lo.ln_alpha) + u * f64::from(hi.ln_alpha - lo.ln_alpha);
-                    let b = f64::from(lo.beta) + u * (f64::from(hi.beta) - f64::from(lo.beta));
-                    return Ok(Self {
-                        ln_alpha: la,
-                        beta: b,
+                    return Ok(Bracket {
+                        lower: i,
+                        upper: i.saturating_add(1),
+                        u: (f_hz - f0) / (f1 - f0),
                     });
                 }
             }
         }
         Err(Error::FrequencyOutsideTable)
+    }
+
+    /// Interpolates `ln α` and `β` linearly in `f_hz` between the table entries around it
+    /// ([`Fragility::bracket`]). Exact at a table frequency; `FrequencyOutsideTable` outside
+    /// `[f_first, f_last]`.
+    pub fn at(table: &Table, f_hz: f64) -> Result<Self, Error> {
+        let b = Self::bracket(table, f_hz)?;
+        let e = &table.entries;
+        let lo = e.get(b.lower).ok_or(Error::TableEntries)?;
+        if b.upper == b.lower {
+            return Ok(Self::from_entry(lo.ln_alpha, lo.beta));
+        }
+        let hi = e.get(b.upper).ok_or(Error::TableEntries)?;
+        let u = b.u;
+        let la = f64::from(lo.ln_alpha) + u * f64::from(hi.ln_alpha - lo.ln_alpha);
+        let beta = f64::from(lo.beta) + u * (f64::from(hi.beta) - f64::from(lo.beta));
+        Ok(Self { ln_alpha: la, beta })
     }
 
     fn from_entry(ln_alpha: f32, beta: f32) -> Self {
@@ -168,6 +202,40 @@ mod tests {
                 (normal_cdf(normal_quantile(p)) / p - 1.0).abs() < 1e-9,
                 "p={p}"
             );
+        }
+    }
+
+    #[test]
+    fn bracket_finds_the_entries_around_f_and_at_interpolates_there() {
+        use crate::table::Entry;
+        let mut entries = crate::heapless::Vec::new();
+        for (f_hz, ln_alpha, beta) in [(1.0f32, -1.0f32, 0.3f32), (2.0, -0.5, 0.4), (4.0, 0.5, 0.2)]
+        {
+            let e = Entry {
+                f_hz,
+                ln_alpha,
+                beta,
+                n_records: 22,
+                n_censored: 0,
+                mean_si_l_m: 1.0,
+            };
+            entries.push(e).unwrap();
+        }
+        let t = Table::invented(entries);
+        let br = |lower, upper, u| Ok(Bracket { lower, upper, u });
+        assert_eq!(Fragility::bracket(&t, 1.0), br(0, 0, 0.0));
+        assert_eq!(Fragility::bracket(&t, 1.0 + 1e-10), br(0, 0, 0.0));
+        assert_eq!(Fragility::bracket(&t, 2.0), br(0, 1, 1.0));
+        assert_eq!(Fragility::bracket(&t, 3.0), br(1, 2, 0.5));
+        assert_eq!(Fragility::bracket(&t, 4.0), br(1, 2, 1.0));
+        // halfway between 2 and 4 Hz: the means of the two entries
+        let fr = Fragility::at(&t, 3.0).unwrap();
+        assert_eq!(fr.ln_alpha, 0.0);
+        assert!((fr.beta - 0.3).abs() < 1e-7, "{}", fr.beta);
+        assert_eq!(Fragility::at(&t, 2.0).unwrap().ln_alpha, -0.5);
+        for f in [0.999, 4.001, f64::NAN, f64::INFINITY] {
+            assert_eq!(Fragility::bracket(&t, f), Err(Error::FrequencyOutsideTable));
+            assert_eq!(Fragility::at(&t, f), Err(Error::FrequencyOutsideTable));
         }
     }
 

@@ -128,7 +128,7 @@ pub use axes::{Azimuth, Rotation};
 pub use bridge::{BridgeDesign, BridgeState};
 pub use error::{Error, TableField};
 pub use evaluator::{BridgeSpec, Config, DeckEvaluator, Evaluator, Mode, Output};
-pub use fragility::{normal_cdf, normal_quantile, Fragility};
+pub use fragility::{normal_cdf, normal_quantile, Bracket, Fragility};
 pub use message::{Message, Status};
 #[cfg(any(test, feature = "testing"))]
 pub use oscillator::ReferenceSdof;

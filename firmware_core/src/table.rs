@@ -103,6 +103,10 @@ impl SiDefinition {
         divisor: 1.0,
         unit: SiUnit::Metre,
     };
+
+    /// [`SiDefinition::REFERENCE`] in words: the text the generator writes beside the binary
+    /// table (its JSON mirror), so that a reader who never decodes the binary knows the SI.
+    pub const REFERENCE_TEXT: &'static str = "SI = trapezoid of PSV = omega Sd over T = 0.10..2.50 s, step 0.01 s (241 periods), 5 % damping, no 1/2.4 factor, metres";
 }
 
 /// How the fragility parameters were fitted.
@@ -442,6 +446,30 @@ mod tests {
         t.campaign.ground_set = String::try_from("test-set").unwrap();
         t.records_sha256 = [7; 32];
         t
+    }
+
+    /// The words state the numbers of the definition the firmware accepts: a change of one
+    /// without the other fails here.
+    #[test]
+    fn the_reference_text_states_the_reference_definition() {
+        let d = SiDefinition::REFERENCE;
+        let t = SiDefinition::REFERENCE_TEXT;
+        let expect = [
+            std::format!("T = {:.2}..{:.2} s", d.t_min_s, d.t_max_s),
+            std::format!("step {:.2} s", d.t_step_s),
+            std::format!("({} periods)", d.n_periods),
+            std::format!("{} % damping", libm::roundf(d.damping * 100.0)),
+            "no 1/2.4 factor".into(),
+            "metres".into(),
+            "trapezoid of PSV".into(),
+        ];
+        for e in &expect {
+            assert!(t.contains(e.as_str()), "`{t}` does not say `{e}`");
+        }
+        assert_eq!(d.divisor, 1.0);
+        assert_eq!(d.quadrature, Quadrature::Trapezoid);
+        assert_eq!(d.velocity, VelocityKind::Pseudo);
+        assert_eq!(d.unit, SiUnit::Metre);
     }
 
     #[test]
