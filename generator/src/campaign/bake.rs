@@ -201,7 +201,6 @@ pub fn bake(
             max: MAX_ENTRIES,
         });
     }
-    let mut entries = firmware_core::heapless::Vec::<Entry, MAX_ENTRIES>::new();
     let mut baked = Vec::new();
     let mut without = Vec::new();
     for st in stats {
@@ -209,21 +208,6 @@ pub fn bake(
             without.push(st.freq_hz);
             continue;
         };
-        let e = Entry {
-            f_hz: st.freq_hz as f32,
-            ln_alpha: fit.ln_alpha as f32,
-            beta: fit.beta as f32,
-            n_records: st.n_records as u16,
-            n_censored: st.n_censored as u16,
-            mean_si_l_m: st.mean_si_l as f32,
-        };
-        if entries.push(e).is_err() {
-            // counted above: cannot happen, but never truncate silently
-            return Err(BakeError::TooManyFrequencies {
-                fitted,
-                max: MAX_ENTRIES,
-            });
-        }
         let b = st.bootstrap.as_ref();
         baked.push(BakedEntry {
             f_hz: st.freq_hz,
@@ -241,10 +225,56 @@ pub fn bake(
             p_f_band: b.map(|b| si_grid.iter().map(|&x| b.p_f_band(x)).collect()),
         });
     }
-    if entries.is_empty() {
+    if baked.is_empty() {
         return Err(BakeError::Empty);
     }
-    let table = Table {
+    let mut json = BakedTable {
+        format: JSON_FORMAT.into(),
+        version: JSON_VERSION,
+        si_definition: SiDefinition::REFERENCE_TEXT.into(),
+        header: header.clone(),
+        records: records.to_vec(),
+        si_grid_m: si_grid.to_vec(),
+        entries: baked,
+        frequencies_without_fit: without,
+        mean_si_rule: rule.cloned(),
+        mean_si_rule_equation: rule.map(|r| r.equation("SI_L [m]", "f [Hz]")),
+        binary_crc32: String::new(),
+    };
+    let table = firmware_table(&json)?;
+    let mut buf = [0u8; MAX_TABLE_BYTES];
+    let n = table.encode(&mut buf).map_err(BakeError::Firmware)?;
+    let bytes = buf[..n].to_vec();
+    // the firmware must read back what we wrote
+    Table::decode(&bytes).map_err(BakeError::Firmware)?;
+    let crc = u32::from_le_bytes([bytes[n - 4], bytes[n - 3], bytes[n - 2], bytes[n - 1]]);
+    json.binary_crc32 = format!("{crc:08x}");
+    Ok((bytes, json))
+}
+
+/// The firmware's table of a JSON mirror: its header and entries rounded to the binary's
+/// `f32`, exactly the table [`bake`] encodes (the device's numbers, for the products that must
+/// give the device's answer). Refused, never truncated, beyond `MAX_ENTRIES` entries.
+pub fn firmware_table(t: &BakedTable) -> Result<Table, BakeError> {
+    let header = &t.header;
+    let mut entries = firmware_core::heapless::Vec::<Entry, MAX_ENTRIES>::new();
+    for e in &t.entries {
+        let entry = Entry {
+            f_hz: e.f_hz as f32,
+            ln_alpha: e.ln_alpha as f32,
+            beta: e.beta as f32,
+            n_records: e.n_records as u16,
+            n_censored: e.n_censored as u16,
+            mean_si_l_m: e.mean_si_l_m as f32,
+        };
+        if entries.push(entry).is_err() {
+            return Err(BakeError::TooManyFrequencies {
+                fitted: t.entries.len(),
+                max: MAX_ENTRIES,
+            });
+        }
+    }
+    Ok(Table {
         definition: SiDefinition::REFERENCE,
         vehicle: name(&header.vehicle)?,
         track: name(&header.track)?,
@@ -266,27 +296,7 @@ pub fn bake(
         },
         records_sha256: hex_to_bytes(&header.records_sha256),
         entries,
-    };
-    let mut buf = [0u8; MAX_TABLE_BYTES];
-    let n = table.encode(&mut buf).map_err(BakeError::Firmware)?;
-    let bytes = buf[..n].to_vec();
-    // the firmware must read back what we wrote
-    Table::decode(&bytes).map_err(BakeError::Firmware)?;
-    let crc = u32::from_le_bytes([bytes[n - 4], bytes[n - 3], bytes[n - 2], bytes[n - 1]]);
-    let json = BakedTable {
-        format: JSON_FORMAT.into(),
-        version: JSON_VERSION,
-        si_definition: "SI = trapezoid of PSV = omega Sd over T = 0.10..2.50 s, step 0.01 s (241 periods), 5 % damping, no 1/2.4 factor, metres".into(),
-        header: header.clone(),
-        records: records.to_vec(),
-        si_grid_m: si_grid.to_vec(),
-        entries: baked,
-        frequencies_without_fit: without,
-        mean_si_rule: rule.cloned(),
-        mean_si_rule_equation: rule.map(|r| r.equation("SI_L [m]", "f [Hz]")),
-        binary_crc32: format!("{crc:08x}"),
-    };
-    Ok((bytes, json))
+    })
 }
 
 /// CSV mirror: one row per frequency of the baked table.
@@ -419,5 +429,29 @@ mod tests {
             }
             other => panic!("expected a refusal, got {:?}", other.map(|(b, _)| b.len())),
         }
+        // a JSON mirror of one entry more than the format holds is refused too
+        let mut long = json.clone();
+        let mut extra = long.entries[MAX_ENTRIES - 1].clone();
+        extra.f_hz += 0.05;
+        long.entries.push(extra);
+        match firmware_table(&long) {
+            Err(BakeError::TooManyFrequencies { fitted, max }) => {
+                assert_eq!((fitted, max), (MAX_ENTRIES + 1, MAX_ENTRIES))
+            }
+            other => panic!("expected a refusal, got {other:?}"),
+        }
+    }
+
+    /// The device's table rebuilt from the committed JSON mirror is the committed binary, byte
+    /// for byte, and the mirror states the firmware's SI definition.
+    #[test]
+    fn the_committed_mirror_gives_the_committed_binary_byte_for_byte() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tables");
+        let json = read_table(&dir.join(format!("{STEM}.json"))).unwrap();
+        let bytes = std::fs::read(dir.join(format!("{STEM}.drft"))).unwrap();
+        let mut buf = [0u8; MAX_TABLE_BYTES];
+        let n = firmware_table(&json).unwrap().encode(&mut buf).unwrap();
+        assert_eq!(&buf[..n], &bytes[..]);
+        assert_eq!(json.si_definition, SiDefinition::REFERENCE_TEXT);
     }
 }
