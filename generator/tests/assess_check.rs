@@ -136,29 +136,58 @@ fn phi(z: f64) -> f64 {
     0.5 * libm::erfc(-z / std::f64::consts::SQRT_2)
 }
 
-/// ln alpha and beta at f by hand: the two neighbouring entries, linear weights.
+/// The device's number for a JSON value: the binary table stores `f32`.
+fn device(x: f64) -> f64 {
+    x as f32 as f64
+}
+
+/// ln alpha and beta at f by hand from the device's numbers: the two neighbouring entries,
+/// linear weights.
 fn by_hand(t: &BakedTable, f: f64) -> (f64, f64) {
     let e = &t.entries;
-    let j = e.iter().position(|x| x.f_hz >= f).unwrap();
-    if (e[j].f_hz - f).abs() < 1e-12 {
-        return (e[j].ln_alpha, e[j].beta);
+    let j = e.iter().position(|x| device(x.f_hz) >= f).unwrap();
+    if (device(e[j].f_hz) - f).abs() < 1e-12 {
+        return (device(e[j].ln_alpha), device(e[j].beta));
     }
     let (a, b) = (&e[j - 1], &e[j]);
-    let u = (f - a.f_hz) / (b.f_hz - a.f_hz);
+    let u = (f - device(a.f_hz)) / (device(b.f_hz) - device(a.f_hz));
     (
-        (1.0 - u) * a.ln_alpha + u * b.ln_alpha,
-        (1.0 - u) * a.beta + u * b.beta,
+        (1.0 - u) * device(a.ln_alpha) + u * device(b.ln_alpha),
+        (1.0 - u) * device(a.beta) + u * device(b.beta),
     )
 }
 
+/// assess's p_f is the device's: at table frequencies the lognormal CDF by hand from the
+/// alpha, beta the binary table holds; between them `firmware_core::Fragility` on that
+/// table. The deck SI is placed near each alpha so that p_f is informative.
 #[test]
-fn p_f_equals_phi_by_hand_from_the_table_and_the_deck_si() {
-    let (dir, _, _) = test_table("byhand");
+fn p_f_is_the_devices_at_and_between_table_frequencies() {
+    let (dir, _, bytes) = test_table("device");
     // read back through the public reader (checks the .drft twin too)
     let t = bake::read_table(&table_path(&dir)).unwrap();
     assert_eq!(t.frequencies_without_fit, vec![2.25]);
+    let fw = firmware_core::Table::decode(&bytes).unwrap();
     let rec = synthetic::suite_motion(3);
-    for (f, pga) in [(2.9, 0.5), (3.0, 1.0), (1.1, 0.3)] {
+    let node = |f: f64| fw.entries.iter().find(|e| f64::from(e.f_hz) == f);
+    // first, inner and last nodes; between nodes, across the frequency without a fit
+    for (f, c) in [
+        (1.0, 1.3),
+        (2.0, 0.8),
+        (3.0, 1.1),
+        (4.0, 1.2),
+        (1.1, 1.3),
+        (2.1, 0.9),
+        (2.9, 1.0),
+        (3.6, 1.2),
+    ] {
+        let si1 = assess::assess_bridge(&t, &BridgeInput::frequency(f), &rec, Some(1.0))
+            .unwrap()
+            .records[0]
+            .deck
+            .si;
+        let fr = firmware_core::Fragility::at(&fw, f).unwrap();
+        // the deck SI is linear in the PGA: SI = c alpha
+        let pga = c * fr.ln_alpha.exp() / si1;
         let a = assess::assess_bridge(&t, &BridgeInput::frequency(f), &rec, Some(pga)).unwrap();
         let scaled = rec.scaled_to_pga(pga);
         let ims = bridge::ims16(&Sdof::from_frequency(f, 0.05), &scaled.acc, scaled.dt);
@@ -166,42 +195,50 @@ fn p_f_equals_phi_by_hand_from_the_table_and_the_deck_si() {
         assert_eq!(r.deck, ims.deck, "deck IMs are those of the bridge module");
         assert_eq!(r.ground, ims.ground);
         assert!((r.pga_mps2 - pga).abs() < 1e-12);
-        let (la, b) = by_hand(&t, f);
-        let expect = phi((ims.deck.si.ln() - la) / b);
+        let si = ims.deck.si;
+        let expect = match node(f) {
+            Some(e) => phi((si.ln() - f64::from(e.ln_alpha)) / f64::from(e.beta)),
+            None => fr.probability(si),
+        };
+        if node(f).is_some() {
+            assert!(
+                (r.p_f - expect).abs() < 1e-14,
+                "f {f}: {} vs {expect}",
+                r.p_f
+            );
+        } else {
+            assert_eq!(r.p_f, expect, "f {f}");
+        }
         assert!(
-            (r.p_f - expect).abs() < 1e-12,
-            "f {f}: {} vs {expect}",
-            r.p_f
-        );
-        assert!((a.fit.alpha_m - la.exp()).abs() < 1e-12 * la.exp());
-        assert!(
-            expect > 1e-6 && expect < 1.0 - 1e-6,
-            "informative case: f {f} si {} p {expect} alpha {}",
-            ims.deck.si,
-            la.exp()
+            expect > 0.05 && expect < 0.95,
+            "informative case: f {f} si {si} p {expect}"
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Over a grid of frequencies and SI values the generator and the firmware give the same
+/// p_f, bit for bit (one interpolation, the firmware's, on the binary's numbers).
 #[test]
 fn p_f_equals_the_firmware_for_the_same_table() {
     let (dir, t, bytes) = test_table("firmware");
     let fw = firmware_core::Table::decode(&bytes).unwrap();
-    let mut worst: f64 = 0.0;
+    let mut differ = 0;
     for i in 0..=300 {
         let f = 1.0 + 3.0 * i as f64 / 300.0;
         let fit = assess::fit_at(&t, f).expect("inside");
         let fr = firmware_core::Fragility::at(&fw, f).expect("inside");
         for k in 0..=40 {
             let si = 0.02 * 10f64.powf(k as f64 / 20.0);
-            let d = (fit.p_f(si) - fr.probability(si)).abs();
-            worst = worst.max(d);
+            if fit.p_f(si) != fr.probability(si) {
+                differ += 1;
+            }
         }
     }
-    eprintln!("worst |p_f - firmware p_f| over 301 f x 41 SI: {worst:e}");
-    // f32 storage of ln alpha, beta, f: p_f differs by ~phi(z) * 1e-7 / beta
-    assert!(worst < 1e-6, "worst |p_f - firmware| = {worst}");
+    assert_eq!(
+        differ, 0,
+        "p_f values that differ from the firmware's of 301 x 41"
+    );
     for f in [0.999, 4.001, f64::NAN] {
         assert!(assess::fit_at(&t, f).is_none());
         assert!(firmware_core::Fragility::at(&fw, f).is_err());

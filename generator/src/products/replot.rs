@@ -655,9 +655,10 @@ mod tests {
     fn verify_rows_are_checked_against_the_table() {
         let t = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tables/derailment_fragility.json");
         let table = crate::campaign::bake::read_table(&t).unwrap();
-        // at an entry's median alpha p_f is 0.5 whatever beta is
+        // at an entry's median alpha p_f is 0.5 whatever beta is (the device's alpha: the
+        // binary table's f32 ln alpha)
         let e = &table.entries[1];
-        let alpha = e.ln_alpha.exp();
+        let alpha = (e.ln_alpha as f32 as f64).exp();
         let head = "record,f_hz,pga_mps2,deck_si_m,p_f,max_lift_m,derailed,outcome\n";
         let good = format!(
             "{head}A,{},2,{alpha},0.5,0.03,true,\"Completed\"\nB,{},1,1,,0.001,false,\"Completed\"\n",
