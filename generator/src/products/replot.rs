@@ -17,8 +17,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::campaign::plots::{self as cp, CriterionAlphas, IdaCurve, PairPoint};
+use crate::campaign::report::{read_fragility_csv, FragilityCsvError};
 use crate::campaign::FrequencyStats;
-use crate::fragility::Lognormal;
 use crate::plots::PlotError;
 
 /// Why a folder could not be replotted.
@@ -162,16 +162,6 @@ impl Csv {
             .ok_or_else(|| self.err(line, format!("empty column `{}`", self.header[c])))
     }
 
-    fn count(&self, line: usize, row: &[String], c: usize) -> Result<usize, ReplotError> {
-        let f = self.field(line, row, c)?;
-        f.parse::<usize>().map_err(|_| {
-            self.err(
-                line,
-                format!("`{f}` in column `{}` is not a count", self.header[c]),
-            )
-        })
-    }
-
     fn flag(&self, line: usize, row: &[String], c: usize) -> Result<bool, ReplotError> {
         match self.field(line, row, c)? {
             "true" => Ok(true),
@@ -184,46 +174,35 @@ impl Csv {
     }
 }
 
+impl From<FragilityCsvError> for ReplotError {
+    fn from(e: FragilityCsvError) -> Self {
+        match e {
+            FragilityCsvError::Io { path, source } => ReplotError::Io { path, source },
+            FragilityCsvError::Format { path, line, reason } => {
+                ReplotError::Format { path, line, reason }
+            }
+        }
+    }
+}
+
 /// The per-frequency statistics of a `fragility.csv` (with the CVs of `cv`, NaN without):
 /// everything the plots use; the maximum-likelihood fit and the bootstrap are left out.
-fn read_stats(fragility: &Csv, cv: Option<&Csv>) -> Result<Vec<FrequencyStats>, ReplotError> {
-    let c = |n: &str| fragility.col(n);
-    let (c_f, c_n, c_c, c_nm, c_d, c_m, c_la, c_b) = (
-        c("freq_hz")?,
-        c("n_records")?,
-        c("n_censored")?,
-        c("n_non_monotonic")?,
-        c("n_diverged")?,
-        c("mean_si_l_m")?,
-        c("ln_alpha")?,
-        c("beta")?,
-    );
-    let mut stats = Vec::new();
-    for (line, row) in &fragility.rows {
-        let f = |col| fragility.num(*line, row, col);
-        let moments = match (
-            fragility.opt(*line, row, c_la)?,
-            fragility.opt(*line, row, c_b)?,
-        ) {
-            (Some(ln_alpha), Some(beta)) => Some(Lognormal { ln_alpha, beta }),
-            _ => None,
-        };
-        stats.push(FrequencyStats {
-            freq_hz: f(c_f)?,
-            n_records: fragility.count(*line, row, c_n)?,
-            n_censored: fragility.count(*line, row, c_c)?,
-            n_non_monotonic: fragility.count(*line, row, c_nm)?,
-            n_diverged: fragility.count(*line, row, c_d)?,
-            mean_si_l: fragility.opt(*line, row, c_m)?.unwrap_or(f64::NAN),
+fn read_stats(fragility: &Path, cv: Option<&Csv>) -> Result<Vec<FrequencyStats>, ReplotError> {
+    let mut stats: Vec<FrequencyStats> = read_fragility_csv(fragility)?
+        .into_iter()
+        .map(|r| FrequencyStats {
+            freq_hz: r.freq_hz,
+            n_records: r.n_records,
+            n_censored: r.n_censored,
+            n_non_monotonic: r.n_non_monotonic,
+            n_diverged: r.n_diverged,
+            mean_si_l: r.mean_si_l_m,
             cv: [f64::NAN; 16],
-            moments,
+            moments: r.moments,
             mle: None,
             bootstrap: None,
-        });
-    }
-    if stats.is_empty() {
-        return Err(fragility.err(0, "no frequency rows".into()));
-    }
+        })
+        .collect();
     if let Some(cv) = cv {
         let cols: Vec<usize> = crate::campaign::IM_NAMES
             .iter()
@@ -236,7 +215,7 @@ fn read_stats(fragility: &Csv, cv: Option<&Csv>) -> Result<Vec<FrequencyStats>, 
                 format!(
                     "{} rows, {} has {}",
                     cv.rows.len(),
-                    fragility.path.display(),
+                    fragility.display(),
                     stats.len()
                 ),
             ));
@@ -435,10 +414,7 @@ pub fn replot(
         } else {
             None
         };
-        Some(read_stats(
-            &Csv::read(&dir.join("fragility.csv"))?,
-            cv.as_ref(),
-        )?)
+        Some(read_stats(&dir.join("fragility.csv"), cv.as_ref())?)
     } else {
         // a criteria/ or verify folder has none: only a plot asked for by name is reported
         if !only.is_empty() {
@@ -554,6 +530,7 @@ pub fn replot(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fragility::Lognormal;
 
     fn folder(name: &str, files: &[(&str, &str)]) -> PathBuf {
         let d = std::env::temp_dir().join(format!("replot-{}-{name}", std::process::id()));
@@ -572,7 +549,7 @@ mod tests {
     #[test]
     fn fragility_rows_read_back_with_their_fits() {
         let d = folder("read", &[("fragility.csv", FRAGILITY)]);
-        let stats = read_stats(&Csv::read(&d.join("fragility.csv")).unwrap(), None).unwrap();
+        let stats = read_stats(&d.join("fragility.csv"), None).unwrap();
         assert_eq!(stats.len(), 2);
         assert_eq!(stats[0].freq_hz, 1.0);
         assert_eq!(stats[0].mean_si_l, 2.5);
@@ -614,6 +591,23 @@ mod tests {
             other => panic!("expected a format error, got {other:?}"),
         }
         let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn rows_out_of_order_or_short_are_refused_by_file_and_line() {
+        let swapped = {
+            let l: Vec<&str> = FRAGILITY.lines().collect();
+            format!("{}\n{}\n{}\n", l[0], l[2], l[1])
+        };
+        let short = FRAGILITY.replace(",2.4596031111569494,,,,,,,", ",2.4596031111569494");
+        for (name, text, want) in [("swapped", swapped, "ascend"), ("short", short, "9 fields")] {
+            let d = folder(name, &[("fragility.csv", &text)]);
+            let e = replot(&d, &[], None).unwrap_err().to_string();
+            assert!(e.contains("fragility.csv:") && e.contains(want), "{e}");
+            let line = if name == "swapped" { ":3:" } else { ":2:" };
+            assert!(e.contains(line), "{e}");
+            let _ = std::fs::remove_dir_all(&d);
+        }
     }
 
     #[test]

@@ -16,7 +16,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::campaign::report::opt;
+use crate::campaign::report::{opt, read_fragility_csv, FragilityCsvError, FragilityRow};
 use crate::fragility::{fit_piecewise_linear, PiecewiseLinear};
 use crate::plots::{grid_charts, Chart, PlotError, Series, PALETTE};
 
@@ -49,27 +49,6 @@ pub enum SensitivityError {
     Plot(#[from] PlotError),
 }
 
-/// One frequency of a campaign's fragility.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FragilityRow {
-    /// Bridge frequency (Hz).
-    pub freq_hz: f64,
-    /// Records at this frequency.
-    pub n_records: usize,
-    /// Right-censored records (no derailment up to the cap).
-    pub n_censored: usize,
-    /// Mean critical deck SI over the uncensored records (m).
-    pub mean_si_l: f64,
-    /// Median alpha of the moment fit (m), the baked value.
-    pub alpha: Option<f64>,
-    /// Dispersion beta of the moment fit.
-    pub beta: Option<f64>,
-    /// Median of the censored maximum-likelihood fit (m).
-    pub mle_alpha: Option<f64>,
-    /// Bootstrap band of alpha (m): (low, high).
-    pub alpha_band: Option<(f64, f64)>,
-}
-
 /// One campaign of the comparison.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
@@ -79,105 +58,15 @@ pub struct Run {
     pub rows: Vec<FragilityRow>,
 }
 
-/// Reads a campaign's `fragility.csv` (columns found by name in the header).
-pub fn read_fragility_csv(path: &Path) -> Result<Vec<FragilityRow>, SensitivityError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SensitivityError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_fragility_csv(&text, path)
-}
-
-/// Parses the text of a `fragility.csv`; `path` only names the file in errors.
-pub fn parse_fragility_csv(text: &str, path: &Path) -> Result<Vec<FragilityRow>, SensitivityError> {
-    let err = |line: usize, reason: String| SensitivityError::Format {
-        path: path.to_path_buf(),
-        line,
-        reason,
-    };
-    let mut lines = text.lines().enumerate();
-    let header: Vec<&str> = match lines.next() {
-        Some((_, h)) => h.split(',').map(str::trim).collect(),
-        None => {
-            return Err(err(
-                1,
-                "empty file (expected a fragility.csv header)".into(),
-            ))
-        }
-    };
-    let col = |name: &str| {
-        header.iter().position(|h| *h == name).ok_or_else(|| {
-            err(
-                1,
-                format!("no column `{name}` (not a campaign fragility.csv?)"),
-            )
-        })
-    };
-    let c_f = col("freq_hz")?;
-    let c_n = col("n_records")?;
-    let c_c = col("n_censored")?;
-    let c_m = col("mean_si_l_m")?;
-    let c_la = col("ln_alpha")?;
-    let c_b = col("beta")?;
-    let c_mla = col("mle_ln_alpha")?;
-    let c_lo = col("boot_ln_alpha_lo")?;
-    let c_hi = col("boot_ln_alpha_hi")?;
-    let mut rows: Vec<FragilityRow> = Vec::new();
-    for (i, line) in lines {
-        let ln = i + 1;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if fields.len() != header.len() {
-            return Err(err(
-                ln,
-                format!("{} fields, the header has {}", fields.len(), header.len()),
-            ));
-        }
-        let num = |c: usize| -> Result<Option<f64>, SensitivityError> {
-            let s = fields[c];
-            if s.is_empty() {
-                return Ok(None);
+impl From<FragilityCsvError> for SensitivityError {
+    fn from(e: FragilityCsvError) -> Self {
+        match e {
+            FragilityCsvError::Io { path, source } => SensitivityError::Io { path, source },
+            FragilityCsvError::Format { path, line, reason } => {
+                SensitivityError::Format { path, line, reason }
             }
-            match s.parse::<f64>() {
-                Ok(v) if !v.is_infinite() => Ok(Some(v)),
-                _ => Err(err(ln, format!("`{}`: `{s}` is not a number", header[c]))),
-            }
-        };
-        let count = |c: usize| -> Result<usize, SensitivityError> {
-            fields[c].parse::<usize>().map_err(|_| {
-                err(
-                    ln,
-                    format!("`{}`: `{}` is not a count", header[c], fields[c]),
-                )
-            })
-        };
-        let freq_hz = num(c_f)?
-            .filter(|f| *f > 0.0)
-            .ok_or_else(|| err(ln, "freq_hz must be a positive number".into()))?;
-        if rows.last().is_some_and(|r| r.freq_hz >= freq_hz) {
-            return Err(err(ln, "frequencies must ascend".into()));
         }
-        let band = match (num(c_lo)?, num(c_hi)?) {
-            (Some(lo), Some(hi)) => Some((lo.exp(), hi.exp())),
-            _ => None,
-        };
-        rows.push(FragilityRow {
-            freq_hz,
-            n_records: count(c_n)?,
-            n_censored: count(c_c)?,
-            mean_si_l: num(c_m)?.unwrap_or(f64::NAN),
-            alpha: num(c_la)?.map(f64::exp),
-            beta: num(c_b)?,
-            mle_alpha: num(c_mla)?.map(f64::exp),
-            alpha_band: band,
-        });
     }
-    if rows.is_empty() {
-        return Err(err(text.lines().count().max(1), "no frequency rows".into()));
-    }
-    Ok(rows)
 }
 
 /// Reads `DIR/fragility.csv` of each `(label, DIR)`; the first is the reference.
@@ -242,7 +131,7 @@ pub fn alpha_ratios(reference: &Run, run: &Run) -> Vec<(f64, f64)> {
         .rows
         .iter()
         .filter_map(|r0| {
-            let r = ratio(row_at(run, r0.freq_hz)?.alpha, r0.alpha)?;
+            let r = ratio(row_at(run, r0.freq_hz)?.alpha(), r0.alpha())?;
             Some((r0.freq_hz, r))
         })
         .collect()
@@ -274,16 +163,16 @@ pub fn comparison_csv(runs: &[Run]) -> String {
                     let _ = write!(
                         s,
                         ",{},{},{},{},{},{},{}",
-                        opt(finite(r.mean_si_l)),
-                        opt(r.alpha),
-                        opt(r.mle_alpha),
-                        opt(r.beta),
+                        opt(finite(r.mean_si_l_m)),
+                        opt(r.alpha()),
+                        opt(r.mle_alpha()),
+                        opt(r.beta()),
                         r.n_censored,
                         opt(ratio(
-                            finite(r.mean_si_l),
-                            r0.and_then(|x| finite(x.mean_si_l))
+                            finite(r.mean_si_l_m),
+                            r0.and_then(|x| finite(x.mean_si_l_m))
                         )),
-                        opt(ratio(r.alpha, r0.and_then(|x| x.alpha))),
+                        opt(ratio(r.alpha(), r0.and_then(|x| x.alpha()))),
                     );
                 }
                 None => s.push_str(",,,,,,,"),
@@ -299,8 +188,8 @@ pub fn rule(run: &Run) -> Option<PiecewiseLinear> {
     let (x, y): (Vec<f64>, Vec<f64>) = run
         .rows
         .iter()
-        .filter(|r| r.mean_si_l.is_finite() && r.alpha.is_some())
-        .map(|r| (r.freq_hz, r.mean_si_l))
+        .filter(|r| r.mean_si_l_m.is_finite() && r.alpha().is_some())
+        .map(|r| (r.freq_hz, r.mean_si_l_m))
         .unzip();
     (x.len() >= 2).then(|| fit_piecewise_linear(&x, &y, 3))
 }
@@ -327,15 +216,15 @@ pub fn comparison_text(runs: &[Run]) -> String {
     let reference = &runs[0];
     for f in frequencies(runs) {
         let _ = write!(s, "{f:>7.2}");
-        let a0 = row_at(reference, f).and_then(|r| r.alpha);
+        let a0 = row_at(reference, f).and_then(|r| r.alpha());
         for run in runs {
             match row_at(run, f) {
                 Some(r) => {
                     let _ = write!(
                         s,
                         "  {} ({}) {:>2}",
-                        fmt_opt(r.alpha, 8, 3),
-                        fmt_opt(ratio(r.alpha, a0), 5, 2),
+                        fmt_opt(r.alpha(), 8, 3),
+                        fmt_opt(ratio(r.alpha(), a0), 5, 2),
                         r.n_censored
                     );
                 }
@@ -400,11 +289,11 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
     let reference = &runs[0];
     for (k, run) in runs.iter().enumerate() {
         let f: Vec<f64> = run.rows.iter().map(|r| r.freq_hz).collect();
-        let m: Vec<f64> = run.rows.iter().map(|r| r.mean_si_l).collect();
+        let m: Vec<f64> = run.rows.iter().map(|r| r.mean_si_l_m).collect();
         let b: Vec<f64> = run
             .rows
             .iter()
-            .map(|r| r.beta.unwrap_or(f64::NAN))
+            .map(|r| r.beta().unwrap_or(f64::NAN))
             .collect();
         // one legend, on the first panel: the colours are the same in all three
         si.push(Series::new(run.label.clone(), &f, &m).styled(color(k), 2));
@@ -418,7 +307,7 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
     let (bf, (lo, hi)): (Vec<f64>, (Vec<f64>, Vec<f64>)) = reference
         .rows
         .iter()
-        .filter_map(|r| r.alpha_band.map(|b| (r.freq_hz, b)))
+        .filter_map(|r| r.alpha_band().map(|b| (r.freq_hz, b)))
         .unzip();
     if !bf.is_empty() {
         let label = "bootstrap band of alpha, reference".to_string();
@@ -499,7 +388,8 @@ mod tests {
     fn run(label: &str, rows: &[(f64, usize, f64, f64, f64)]) -> Run {
         Run {
             label: label.into(),
-            rows: parse_fragility_csv(&csv(rows), Path::new("x.csv")).unwrap(),
+            rows: crate::campaign::report::parse_fragility_csv(&csv(rows), Path::new("x.csv"))
+                .unwrap(),
         }
     }
 
@@ -508,42 +398,27 @@ mod tests {
         let r = run("a", &[(0.5, 3, 7.0, 6.5, 0.2), (1.0, 0, 4.0, 3.9, 0.15)]);
         assert_eq!(r.rows.len(), 2);
         assert_eq!(r.rows[0].n_censored, 3);
-        assert!((r.rows[0].alpha.unwrap() - 6.5).abs() < 1e-12);
-        let (lo, hi) = r.rows[1].alpha_band.unwrap();
+        assert!((r.rows[0].alpha().unwrap() - 6.5).abs() < 1e-12);
+        let (lo, hi) = r.rows[1].alpha_band().unwrap();
         assert!((lo - 3.9 * (-0.1f64).exp()).abs() < 1e-12);
         assert!((hi - 3.9 * 0.1f64.exp()).abs() < 1e-12);
     }
 
     #[test]
-    fn empty_fit_fields_are_none() {
-        let text = format!("{HEADER}\n0.5,22,22,0,0,,,,,,,,,,,\n");
-        let rows = parse_fragility_csv(&text, Path::new("x.csv")).unwrap();
-        assert!(rows[0].alpha.is_none() && rows[0].beta.is_none());
-        assert!(rows[0].mean_si_l.is_nan());
-        assert!(rows[0].alpha_band.is_none());
-    }
-
-    #[test]
-    fn malformed_files_name_file_and_line() {
-        let p = Path::new("runs/v150/fragility.csv");
-        let bad_num = format!("{HEADER}\n0.5,22,0,0,0,7,x,0.2,7,1,0.2,1,2,0.1,0.3,0.9\n");
-        let e = parse_fragility_csv(&bad_num, p).unwrap_err().to_string();
-        assert!(e.starts_with("runs/v150/fragility.csv:2:"), "{e}");
-        assert!(e.contains("ln_alpha"), "{e}");
-        let short = format!("{HEADER}\n0.5,22,0\n");
-        let e = parse_fragility_csv(&short, p).unwrap_err().to_string();
-        assert!(e.contains(":2:") && e.contains("3 fields"), "{e}");
-        let e = parse_fragility_csv("a,b\n1,2\n", p)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains(":1:") && e.contains("freq_hz"), "{e}");
-        let desc = csv(&[(1.0, 0, 4.0, 4.0, 0.2), (0.5, 0, 4.0, 4.0, 0.2)]);
-        let e = parse_fragility_csv(&desc, p).unwrap_err().to_string();
-        assert!(e.contains(":3:") && e.contains("ascend"), "{e}");
-        let e = parse_fragility_csv(&format!("{HEADER}\n"), p)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("no frequency rows"), "{e}");
+    fn a_malformed_run_is_named_by_file_and_line() {
+        let d = std::env::temp_dir().join(format!("sensitivity-{}-bad", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let text = csv(&[(0.5, 0, 4.0, 4.0, 0.2)]).replacen("0.5,22,", "0.5,x,", 1);
+        std::fs::write(d.join("fragility.csv"), text).unwrap();
+        let specs = [("a".to_string(), d.clone()), ("b".to_string(), d.clone())];
+        match read_runs(&specs) {
+            Err(SensitivityError::Format { path, line, reason }) => {
+                assert_eq!((path, line), (d.join("fragility.csv"), 2));
+                assert!(reason.contains("n_records"), "{reason}");
+            }
+            other => panic!("expected a format error, got {other:?}"),
+        }
+        let _ = std::fs::remove_dir_all(&d);
     }
 
     #[test]
