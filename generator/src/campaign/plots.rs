@@ -2,7 +2,7 @@
 //! cloud map p_f(f, SI), IDA curves, critical SI per record with the mean-SI_L rule, and the
 //! median critical SI of each criterion. Every plot draws from what the campaign saves in its
 //! CSV files (`fragility.csv`, `cv.csv`, `pairs.csv`, `ida.csv`, `criteria/comparison.csv`),
-//! so that `generator replot` redraws them from a finished campaign's folder.
+//! so that `generator campaign replot` redraws them from a finished campaign's folder.
 
 use crate::campaign::{FrequencyStats, PairKey, PairResult, DECK_SI, IM_NAMES};
 use crate::fragility::PiecewiseLinear;

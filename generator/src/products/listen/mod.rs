@@ -1,13 +1,13 @@
-//! The SeedLink gateway behind `generator listen`: live miniSEED from a SeedLink server through
+//! The SeedLink gateway behind `generator device listen`: live miniSEED from a SeedLink server through
 //! one firmware_core evaluator per station and configured bridge, every message published.
 //!
 //! ```text
 //! SeedLink server --(STATION/SELECT/DATA [seq], END)--> client (seedlink-rs-client)
 //!   -> miniSEED record checked and decoded (records::mseed::counts_record), integer counts
 //!   -> station: the channels aligned by start time at --rate; a gap -> Evaluator::report_gap
-//!   -> one evaluator per bridge (replay::device_evaluator, as `generator replay` builds it),
+//!   -> one evaluator per bridge (replay::device_evaluator, as `generator device replay` builds it),
 //!      its time base the first record's start
-//!   -> every message as a JSON line (the object `generator replay --json` prints, with the
+//!   -> every message as a JSON line (the object `generator device replay --json` prints, with the
 //!      station and the bridge) to stdout and/or a file, to MQTT (QoS 1, one topic per
 //!      station and bridge) and, for an alarm, a CAP 1.2 alert
 //! ```

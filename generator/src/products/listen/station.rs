@@ -32,8 +32,8 @@ pub struct Outgoing {
     pub message: Message,
     /// UTC of the message's sample, µs since the epoch (after the time base).
     pub utc_us: Option<i128>,
-    /// The JSON line: `{"bridge", "message", "station"}`, `message` as `generator decode`
-    /// and `generator replay --json` print it.
+    /// The JSON line: `{"bridge", "message", "station"}`, `message` as `generator device decode`
+    /// and `generator device replay --json` print it.
     pub line: String,
 }
 
@@ -182,7 +182,7 @@ impl Station {
     /// The station `spec` with one evaluator per bridge, each built by
     /// [`replay::device_evaluator`] from `cfgs` (one configuration per bridge, at the
     /// station's rate) and `table`. With two channels the bridge's azimuth is taken relative
-    /// to the first channel's axis, the pair made right-handed as `generator replay` does.
+    /// to the first channel's axis, the pair made right-handed as `generator device replay` does.
     pub fn new(
         spec: StreamSpec,
         bridges: &[(BridgeRef, ReplayConfig)],
