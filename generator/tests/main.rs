@@ -30,6 +30,7 @@ mod si_definitions;
 mod vbi_coupled;
 mod vehicle_energy;
 mod vehicle_equilibrium;
+mod vehicle_lanes;
 mod vehicle_lift;
 mod vehicle_modes;
 mod vehicle_outcome;

@@ -18,6 +18,7 @@ use crate::records::{self, ComponentChoice, Record};
 use crate::track::irregularity::TrackIrregularity;
 use crate::track::TrackParams;
 use crate::vehicle::criteria::{Criterion, CriterionSet};
+use crate::vehicle::lanes::{LaneJob, LaneServer, LANES};
 use crate::vehicle::{Prepared, SimConfig, Vehicle};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
@@ -177,6 +178,8 @@ pub struct RealModel<'a> {
     criterion: f64,
     /// Record every criterion's exceedance in the run summaries (a campaign on several).
     record_criteria: bool,
+    /// The lockstep lanes the runs go to (none: each run by the scalar loop in its thread).
+    lanes: Option<&'a LaneServer>,
 }
 
 impl PairModel for RealModel<'_> {
@@ -197,7 +200,13 @@ impl PairModel for RealModel<'_> {
         // every frequency was checked to have a pier height in `prepare_inputs`
         let deck = table1_deck_motion(self.deck_model, &sdof, &acc, r.dt)
             .expect("pier height checked in prepare_inputs");
-        let res = self.prepared.run(Some(&deck), &self.sim);
+        let res = match self.lanes {
+            Some(server) => server.run(LaneJob {
+                deck: Some(deck),
+                cfg: self.sim.clone(),
+            }),
+            None => self.prepared.run(Some(&deck), &self.sim),
+        };
         let diverged = matches!(res.outcome, crate::vehicle::Outcome::Diverged { .. });
         // a diverged run counts as a derailment (flagged in the outputs): the vehicle left its
         // bounded motion on the rails
@@ -223,6 +232,10 @@ pub struct RunOptions {
     pub progress: bool,
     /// Stop with an error after this many newly finished pairs (to test failure handling).
     pub fail_after_pairs: Option<usize>,
+    /// Run every simulation by the scalar time loop, one per thread, instead of
+    /// [`LANES`] simulations in lockstep per thread (the same results bit for bit; the
+    /// scalar loop is the reference).
+    pub scalar_loop: bool,
 }
 
 /// Run (or resume) the pairs of `shard` into `out`; returns the finished pairs of this folder.
@@ -277,6 +290,7 @@ pub fn run_shard(
         sim,
         criterion: s.criterion,
         record_criteria: !is_lift_only(&s.criteria),
+        lanes: None,
     };
     let pairs = inputs
         .file
@@ -305,8 +319,8 @@ pub fn run_shard(
     };
     let fresh = std::sync::atomic::AtomicUsize::new(0);
     let fail_after = opts.fail_after_pairs;
-    let work = || {
-        campaign::run_pairs_on(&model, &s.ida, &s.criteria, &pairs, ck, |k| {
+    let work = |model: &RealModel| {
+        campaign::run_pairs_on(model, &s.ida, &s.criteria, &pairs, ck, |k| {
             bar.inc(1);
             bar.set_message(format!(
                 "record {} f {:.2} Hz",
@@ -320,13 +334,40 @@ pub fn run_shard(
             }
         })
     };
-    let res = match opts.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
+    let res = if opts.scalar_loop {
+        match opts.threads {
+            Some(n) => rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| RunError::Invalid(e.to_string()))?
+                .install(|| work(&model)),
+            None => work(&model),
+        }
+    } else {
+        // one serving thread per worker, each advancing LANES runs together; the pairs' IDAs
+        // in LANES + 1 threads per worker (blocked while their run is served), so that a
+        // lane freed by one IDA finds the next run of another waiting
+        let workers = opts
+            .threads
+            .unwrap_or_else(rayon::current_num_threads)
+            .max(1);
+        let server = LaneServer::new();
+        let model = RealModel {
+            lanes: Some(&server),
+            ..model
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(workers * (LANES + 1))
             .build()
-            .map_err(|e| RunError::Invalid(e.to_string()))?
-            .install(work),
-        None => work(),
+            .map_err(|e| RunError::Invalid(e.to_string()))?;
+        std::thread::scope(|scope| {
+            for _ in 0..workers {
+                scope.spawn(|| server.serve(&prepared));
+            }
+            let res = pool.install(|| work(&model));
+            server.close();
+            res
+        })
     }?;
     bar.finish_and_clear();
     Ok(res.into_iter().filter(|(k, _)| pairs.contains(k)).collect())

@@ -292,6 +292,7 @@ pub fn run(a: CampaignArgs) -> Result<(), CliError> {
         threads: a.threads,
         progress: !a.no_progress,
         fail_after_pairs: a.fail_after_pairs,
+        ..RunOptions::default()
     };
     let results = run::run_shard(&inputs, &a.out, &opts)?;
     if shard.count > 1 {

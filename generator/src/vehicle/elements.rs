@@ -16,6 +16,7 @@
 //! bar) use `G` on roll coordinates directly.
 
 use super::params::{DamperCurve, MAX_KNEES};
+use wide::{f64x4, CmpGt, CmpLe, CmpLt};
 
 /// Maximum number of non-zero entries of an element's `G`.
 pub const MAX_G: usize = 10;
@@ -124,6 +125,75 @@ impl DamperLaw {
         }
         e + f0 * (x - v0) + 0.5 * self.slope * (x - v0) * (x - v0)
     }
+}
+
+/// The laws on four independent states at once, one per lane of [`f64x4`]: every lane sees
+/// the IEEE operations of the scalar law in the same order (the segment of each lane chosen by
+/// a mask instead of a branch), so each lane's result has the scalar result's bits.
+impl DamperLaw {
+    /// [`DamperLaw::force`] of each lane.
+    #[inline(always)]
+    pub fn force_x4(&self, vel: f64x4) -> f64x4 {
+        let a = vel.abs();
+        let n = self.n.min(MAX_KNEES);
+        let (v0, f0) = if n > 0 {
+            (self.v[n - 1], self.f[n - 1])
+        } else {
+            (0.0, 0.0)
+        };
+        let mut out = f64x4::splat(f0) + f64x4::splat(self.slope) * (a - f64x4::splat(v0));
+        // the first knee a lane lies below wins: masks applied from the last knee to the first
+        for i in (0..n).rev() {
+            let (v0, f0) = if i > 0 {
+                (self.v[i - 1], self.f[i - 1])
+            } else {
+                (0.0, 0.0)
+            };
+            let seg = f64x4::splat(f0)
+                + f64x4::splat(self.f[i] - f0) * (a - f64x4::splat(v0))
+                    / f64x4::splat(self.v[i] - v0);
+            out = a.cmp_le(f64x4::splat(self.v[i])).blend(seg, out);
+        }
+        out.copysign(vel)
+    }
+
+    /// [`DamperLaw::velocity`] of each lane.
+    #[inline(always)]
+    pub fn velocity_x4(&self, force: f64x4) -> f64x4 {
+        let a = force.abs();
+        let n = self.n.min(MAX_KNEES);
+        let (v0, f0) = if n > 0 {
+            (self.v[n - 1], self.f[n - 1])
+        } else {
+            (0.0, 0.0)
+        };
+        let mut out = f64x4::splat(v0) + (a - f64x4::splat(f0)) / f64x4::splat(self.slope);
+        for i in (0..n).rev() {
+            let (v0, f0) = if i > 0 {
+                (self.v[i - 1], self.f[i - 1])
+            } else {
+                (0.0, 0.0)
+            };
+            let df = self.f[i] - f0;
+            let seg = if df > 0.0 {
+                f64x4::splat(v0)
+                    + f64x4::splat(self.v[i] - v0) * (a - f64x4::splat(f0)) / f64x4::splat(df)
+            } else {
+                f64x4::splat(v0)
+            };
+            out = a.cmp_le(f64x4::splat(self.f[i])).blend(seg, out);
+        }
+        out.copysign(force)
+    }
+}
+
+/// [`gap_force`] of each lane.
+#[inline(always)]
+pub fn gap_force_x4(d: f64x4, gap: f64, spring: &DamperLaw) -> f64x4 {
+    let above = spring.force_x4(d - f64x4::splat(gap));
+    let below = spring.force_x4(d + f64x4::splat(gap));
+    let inner = d.cmp_lt(f64x4::splat(-gap)).blend(below, f64x4::ZERO);
+    d.cmp_gt(f64x4::splat(gap)).blend(above, inner)
 }
 
 /// Constitutive law of an element; tension `F` as a function of elongation and rate.

@@ -44,6 +44,7 @@
 pub mod criteria;
 pub mod elements;
 pub mod equilibrium;
+pub mod lanes;
 pub mod model;
 pub mod modes;
 pub mod params;

@@ -158,7 +158,7 @@ pub struct Histories {
 }
 
 impl Histories {
-    fn with_capacity(n: usize) -> Self {
+    pub(crate) fn with_capacity(n: usize) -> Self {
         Self {
             t: Vec::with_capacity(n),
             lift: Vec::with_capacity(n),
@@ -446,7 +446,7 @@ impl<C: WheelRail> Prepared<'_, C> {
 
 /// First body coordinate beyond 1 m (lateral relative to the deck `yd`) or 1 rad.
 #[inline]
-fn diverged(x: &[f64], yd: f64) -> Option<(usize, f64)> {
+pub(crate) fn diverged(x: &[f64], yd: f64) -> Option<(usize, f64)> {
     let check = |i: usize, v: f64| if v.abs() > 1.0 { Some((i, v)) } else { None };
     for b in 0..3 {
         let i = if b == 0 { 0 } else { dof::bogie(b - 1) };
