@@ -2,7 +2,8 @@
 //! alternated, best of `N` rounds, in simulated seconds per CPU second of the process:
 //!
 //! * the FEMA benchmark case (record 1, first component, 2 Hz bridge, rail-level deck, the
-//!   campaign's run settings) at four PGAs, 1 to 4 m/s² (four runs of the same length):
+//!   campaign's run settings) at four PGAs, 0.5 to 2 m/s² (four safe runs of the same length,
+//!   so that no lane idles):
 //!   `Prepared::run` one after another against `Prepared::run_many` (one lane each);
 //! * a reduced FEMA campaign (2 records x frequencies 1 and 2.5 Hz, records cut to 6 s, PGA 4
 //!   to 24 by 1, one worker thread): `run_shard` with the scalar loop against the lanes, into
@@ -81,7 +82,7 @@ fn main() {
         ..SimConfig::default()
     };
     let sdof = Sdof::from_frequency(2.0, 0.05);
-    let jobs: Vec<LaneJob> = [1.0, 2.0, 3.0, 4.0]
+    let jobs: Vec<LaneJob> = [0.5, 1.0, 1.5, 2.0]
         .iter()
         .map(|&pga| {
             let acc: Vec<f64> = r.acc.iter().map(|a| a * pga).collect();
@@ -113,7 +114,7 @@ fn main() {
         eprintln!("round {round}: FEMA case scalar {cpu_s:.3} s, lanes {cpu_l:.3} s of CPU");
     }
     println!(
-        "FEMA 1 at PGA 1-4 m/s² on the 2 Hz bridge ({sim_s:.1} s simulated), best of {n}: scalar \
+        "FEMA 1 at PGA 0.5-2 m/s² on the 2 Hz bridge ({sim_s:.1} s simulated), best of {n}: scalar \
          {best_s:.3} s of CPU ({:.1} simulated s per CPU s), lanes {best_l:.3} s ({:.1}), {:.2}x",
         sim_s / best_s,
         sim_s / best_l,
