@@ -18,9 +18,8 @@ use super::model::{dof, wheel_index, wheel_of, N_DOF, N_VEHICLE, N_WHEELS};
 use super::simulate::{
     DivergenceCause, Histories, Mechanism, Outcome, SimConfig, SimResult, WheelId,
 };
-use super::system::{rail_head, CarSystem};
-use crate::bridge::deck::{DeckMotion, DeckPose};
-use crate::track::rail_base;
+use super::system::{rail_bases, rail_head, wheelset_state};
+use crate::bridge::deck::DeckMotion;
 use crate::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -267,7 +266,13 @@ impl<C: WheelRail> Prepared<'_, C> {
         // rail bases, lane by lane
         for (l, slot) in lanes.iter_mut().enumerate() {
             if let (true, Some(lane)) = (mask[l], slot.as_mut()) {
-                lane.base = self.rail_bases(lane.deck.as_ref(), &lane.cfg, lane.t);
+                lane.base = rail_bases(
+                    &self.model,
+                    &lane.deck.as_ref(),
+                    lane.cfg.irregularity.as_deref(),
+                    self.speed,
+                    lane.t,
+                );
             }
         }
         // suspension (the padded loop of `Model::add_element_forces`)
@@ -320,8 +325,7 @@ impl<C: WheelRail> Prepared<'_, C> {
             };
             let x = lane_of(x, l);
             let v = lane_of(v, l);
-            let wss: [WheelsetState; 4] =
-                std::array::from_fn(|k| CarSystem::<C>::wheelset_state(&x, &v, k));
+            let wss: [WheelsetState; 4] = std::array::from_fn(|k| wheelset_state(&x, &v, k));
             let rails: [RailState; N_WHEELS] =
                 std::array::from_fn(|w| rail_head(m, &lane.base[w], &x, &v, w));
             self.contact
@@ -391,51 +395,6 @@ impl<C: WheelRail> Prepared<'_, C> {
                 a[r + 1] = osc(&m.rails.vertical, x[r + 1], v[r + 1], b[1], b[3], q[r + 1]);
             }
         }
-    }
-
-    /// The rail bases of `CarSystem::forces` for a run on `deck` with `cfg` at time `t`.
-    fn rail_bases(
-        &self,
-        deck: Option<&DeckMotion>,
-        cfg: &SimConfig,
-        t: f64,
-    ) -> [[f64; 4]; N_WHEELS] {
-        let m = &self.model;
-        let pose = match deck {
-            Some(d) => {
-                let smp = d.at(t);
-                DeckPose {
-                    y: smp.y,
-                    vy: smp.vy,
-                    theta: smp.theta,
-                    vtheta: smp.vtheta,
-                    ..DeckPose::default()
-                }
-            }
-            None => DeckPose::default(),
-        };
-        let mut base: [[f64; 4]; N_WHEELS] =
-            std::array::from_fn(|w| rail_base(&m.track, &pose, Side::of_wheel(w)));
-        if let Some(irr) = cfg.irregularity.as_deref() {
-            let rear = m.wheelset_x.iter().copied().fold(f64::INFINITY, f64::min);
-            for k in 0..4 {
-                let xk = self.speed * t + m.wheelset_x[k] - rear;
-                let a = irr.at(xk);
-                let lo = irr.at(xk - 0.5 * irr.dx);
-                let hi = irr.at(xk + 0.5 * irr.dx);
-                for (side_i, w) in [
-                    (0usize, wheel_index(k, Side::Left)),
-                    (1, wheel_index(k, Side::Right)),
-                ] {
-                    let (iy, iz) = (2 * side_i, 2 * side_i + 1);
-                    base[w][0] += a[iy];
-                    base[w][1] += a[iz];
-                    base[w][2] += (hi[iy] - lo[iy]) / irr.dx * self.speed;
-                    base[w][3] += (hi[iz] - lo[iz]) / irr.dx * self.speed;
-                }
-            }
-        }
-        base
     }
 
     /// The checks at the top of the scalar loop for lane `l`; `Some(outcome)` when its run ends.

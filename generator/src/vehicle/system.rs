@@ -134,39 +134,7 @@ impl<'a, C: WheelRail, D: DeckSource> CarSystem<'a, C, D> {
         sdot: &mut [f64],
     ) {
         let m = self.model;
-        if self.deck.uniform() {
-            let pose = self.deck.pose(0.0, t);
-            for w in 0..N_WHEELS {
-                self.base[w] = rail_base(&m.track, &pose, Side::of_wheel(w));
-            }
-        } else {
-            for k in 0..4 {
-                let pose = self.deck.pose(self.wheelset_position(t, k), t);
-                for side in [Side::Left, Side::Right] {
-                    self.base[wheel_index(k, side)] = rail_base(&m.track, &pose, side);
-                }
-            }
-        }
-        if let Some(irr) = self.irregularity {
-            // rail base += irregularity at the wheel's position; its rate by a central
-            // difference over one sample spacing, times the speed
-            for k in 0..4 {
-                let xk = self.wheelset_position(t, k);
-                let a = irr.at(xk);
-                let lo = irr.at(xk - 0.5 * irr.dx);
-                let hi = irr.at(xk + 0.5 * irr.dx);
-                for (side_i, w) in [
-                    (0usize, wheel_index(k, Side::Left)),
-                    (1, wheel_index(k, Side::Right)),
-                ] {
-                    let (iy, iz) = (2 * side_i, 2 * side_i + 1);
-                    self.base[w][0] += a[iy];
-                    self.base[w][1] += a[iz];
-                    self.base[w][2] += (hi[iy] - lo[iy]) / irr.dx * self.speed;
-                    self.base[w][3] += (hi[iz] - lo[iz]) / irr.dx * self.speed;
-                }
-            }
-        }
+        self.base = rail_bases(m, &self.deck, self.irregularity, self.speed, t);
         let (wss, rails) = car_forces(
             m,
             self.contact,
@@ -206,6 +174,58 @@ impl<'a, C: WheelRail, D: DeckSource> CarSystem<'a, C, D> {
         }
         self.contact_power = power;
     }
+}
+
+/// The rail base `[y, z, vy, vz]` under each wheel of a car of `model` running at `speed` at
+/// time `t` (its rear wheelset at x = 0 at t = 0): the deck pose under each wheelset mapped to
+/// its rails (eq. 5), plus the track irregularity at the wheelset's position, its rate by a
+/// central difference over one sample spacing, times the speed.
+pub fn rail_bases<D: DeckSource>(
+    model: &Model,
+    deck: &D,
+    irregularity: Option<&TrackIrregularity>,
+    speed: f64,
+    t: f64,
+) -> [[f64; 4]; N_WHEELS] {
+    let rear = model
+        .wheelset_x
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let position = |k: usize| speed * t + model.wheelset_x[k] - rear;
+    let mut base = [[0.0; 4]; N_WHEELS];
+    if deck.uniform() {
+        let pose = deck.pose(0.0, t);
+        for (w, b) in base.iter_mut().enumerate() {
+            *b = rail_base(&model.track, &pose, Side::of_wheel(w));
+        }
+    } else {
+        for k in 0..4 {
+            let pose = deck.pose(position(k), t);
+            for side in [Side::Left, Side::Right] {
+                base[wheel_index(k, side)] = rail_base(&model.track, &pose, side);
+            }
+        }
+    }
+    if let Some(irr) = irregularity {
+        for k in 0..4 {
+            let xk = position(k);
+            let a = irr.at(xk);
+            let lo = irr.at(xk - 0.5 * irr.dx);
+            let hi = irr.at(xk + 0.5 * irr.dx);
+            for (side_i, w) in [
+                (0usize, wheel_index(k, Side::Left)),
+                (1, wheel_index(k, Side::Right)),
+            ] {
+                let (iy, iz) = (2 * side_i, 2 * side_i + 1);
+                base[w][0] += a[iy];
+                base[w][1] += a[iz];
+                base[w][2] += (hi[iy] - lo[iy]) / irr.dx * speed;
+                base[w][3] += (hi[iz] - lo[iz]) / irr.dx * speed;
+            }
+        }
+    }
+    base
 }
 
 /// One car's generalised forces (N, N m) into `q`: gravity, the suspension elements (internal
