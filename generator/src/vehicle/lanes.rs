@@ -11,13 +11,10 @@
 //! criteria, stoppers and histories. A lane without a run is not evaluated by the contact and
 //! its numbers are discarded.
 
-use super::criteria::{Criterion, CriterionSet, Evaluator, Location};
 use super::elements::{gap_force_x4, Law, PAD};
 use super::equilibrium::Prepared;
-use super::model::{dof, wheel_index, wheel_of, N_DOF, N_VEHICLE, N_WHEELS};
-use super::simulate::{
-    DivergenceCause, Histories, Mechanism, Outcome, SimConfig, SimResult, WheelId,
-};
+use super::model::{dof, wheel_index, N_DOF, N_VEHICLE, N_WHEELS};
+use super::simulate::{Monitor, Outcome, SimConfig, SimResult};
 use super::system::{rail_bases, rail_head, wheelset_state};
 use crate::bridge::deck::DeckMotion;
 use crate::wheel_rail::{RailState, Side, WheelRail, WheelResult, WheelsetState};
@@ -55,18 +52,12 @@ struct Lane {
     id: usize,
     deck: Option<DeckMotion>,
     cfg: SimConfig,
-    n_steps: u64,
     t: f64,
     step: u64,
     results: [WheelResult; N_WHEELS],
     base: [[f64; 4]; N_WHEELS],
-    hist: Option<Histories>,
-    best: (f64, usize, f64, Mechanism),
-    last_flange: [bool; N_WHEELS],
-    max_stop: f64,
-    max_rel: f64,
-    eval: Evaluator,
-    evaluate: bool,
+    /// The run's bookkeeping and per-step checks (those of the scalar loop).
+    mon: Monitor,
 }
 
 #[inline(always)]
@@ -138,8 +129,7 @@ impl<C: WheelRail> Prepared<'_, C> {
                 };
                 if let Some(outcome) = finished {
                     if let Some(lane) = lanes[l].take() {
-                        let id = lane.id;
-                        done(id, self.finish_lane(lane, outcome));
+                        done(lane.id, lane.mon.finish(outcome, lane.step, lane.t));
                     }
                 }
             }
@@ -203,28 +193,15 @@ impl<C: WheelRail> Prepared<'_, C> {
         for j in 0..self.model.n_internal {
             set_lane(&mut st.s[j], l, self.s0[j]);
         }
-        let lift_limit = cfg
-            .stop_at_lift
-            .unwrap_or(crate::vehicle::criteria::DERAIL_LIFT);
-        let evaluate = cfg.evaluate_criteria || cfg.stop_on != CriterionSet::LIFT;
         let lane = Lane {
             id,
-            hist: cfg
-                .record_every
-                .map(|e| Histories::with_capacity((n_steps / e.max(1) as u64 + 2) as usize)),
-            eval: Evaluator::new(&self.wheel_loads, self.speed, cfg.dt, lift_limit),
+            mon: Monitor::new(self, &cfg, n_steps),
             deck: job.deck,
             cfg,
-            n_steps,
             t: 0.0,
             step: 0,
             results: [WheelResult::default(); N_WHEELS],
             base: [[0.0; 4]; N_WHEELS],
-            best: (0.0, 0, 0.0, Mechanism::None),
-            last_flange: [false; N_WHEELS],
-            max_stop: 0.0,
-            max_rel: 0.0,
-            evaluate,
         };
         // evaluate this lane alone (the others keep their results)
         let mut only: [Option<Lane>; LANES] = std::array::from_fn(|_| None);
@@ -401,133 +378,16 @@ impl<C: WheelRail> Prepared<'_, C> {
     fn check_lane(&self, st: &State, l: usize, lane: &mut Lane) -> Option<Outcome> {
         let x = lane_of(&st.x, l);
         let v = lane_of(&st.v, l);
-        let t = lane.t;
-        let cfg = &lane.cfg;
-        let mut sum = 0.0;
-        for (xi, vi) in x.iter().zip(&v) {
-            sum += xi + vi;
-        }
-        if !sum.is_finite() {
-            return Some(Outcome::Diverged {
-                time: t,
-                cause: DivergenceCause::NonFinite,
-            });
-        }
-        let yd = lane.base[0][0];
-        if let Some((i, v)) = super::simulate::diverged(&x, yd) {
-            return Some(Outcome::Diverged {
-                time: t,
-                cause: DivergenceCause::Displacement { dof: i, value: v },
-            });
-        }
-        let mut lifts = [0.0; N_WHEELS];
-        let mut crit = None;
-        let m = &self.model;
-        for w in 0..N_WHEELS {
-            let k = w / 2;
-            let sg = Side::of_wheel(w).sign();
-            let i = dof::wheelset(k);
-            let zr = if m.track.rigid {
-                lane.base[w][1]
-            } else {
-                x[dof::rail(w) + 1]
-            };
-            let l = x[i + 1] + sg * m.half_spacing * x[i + 2] - zr - self.static_heights[w];
-            lifts[w] = l;
-            let r = &lane.results[w];
-            let in_contact = r.n_patches > 0;
-            if in_contact {
-                lane.last_flange[w] = r.flange_contact;
-            }
-            if l > lane.best.0 {
-                let flange = if in_contact {
-                    r.flange_contact
-                } else {
-                    lane.last_flange[w]
-                };
-                let mech = if flange {
-                    Mechanism::FlangeClimb
-                } else {
-                    Mechanism::RockingLift
-                };
-                lane.best = (l, w, t, mech);
-            }
-            if let Some(lim) = cfg.stop_at_lift {
-                if l >= lim && crit.is_none() {
-                    crit = Some(w);
-                }
-            }
-        }
-        if lane.evaluate {
-            lane.eval.update(t, &lane.results, &lifts);
-        }
-        if cfg.stop_on != CriterionSet::LIFT {
-            crit = (cfg.stop_at_lift.is_some() && lane.eval.all_exceeded(cfg.stop_on)).then(|| {
-                match lane.eval.records[Criterion::Lift.index()].first_exceedance {
-                    Some((_, Location::Wheel(w))) => w,
-                    _ => 0,
-                }
-            });
-        }
-        let rel = (x[dof::CAR_Y] - yd).abs();
-        lane.max_rel = lane.max_rel.max(rel);
-        let mut stop = [0.0; 2];
-        let mut defl = [0.0; 2];
-        for (j, s) in m.stoppers.iter().enumerate() {
-            if let Some(i) = *s {
-                let el = &m.elements[i];
-                defl[j] = el.elongation(&x, &x).0;
-                stop[j] = el.static_tension(defl[j]);
-                lane.max_stop = lane.max_stop.max(stop[j].abs());
-            }
-        }
-        if let (Some(h), Some(e)) = (lane.hist.as_mut(), cfg.record_every) {
-            if lane.step.is_multiple_of(e.max(1) as u64) {
-                let r0 = &lane.results[0];
-                let r1 = &lane.results[1];
-                h.t.push(t);
-                h.lift.push(lifts);
-                h.leading_forces
-                    .push([r0.force[1], r0.force[2], r1.force[1], r1.force[2]]);
-                h.car_y.push(x[dof::CAR_Y]);
-                h.car_roll.push(x[dof::CAR_PHI]);
-                h.deck_y.push(yd);
-                h.stopper.push(stop);
-                h.wheelset_y.push([0, 1, 2, 3].map(|k| x[dof::wheelset(k)]));
-                h.stopper_deflection.push(defl);
-                h.criteria_raw.push(lane.eval.raw);
-                h.criteria_windowed.push(lane.eval.windowed);
-            }
-        }
-        if let Some(w) = crit {
-            let (k, side) = wheel_of(w);
-            return Some(Outcome::CriterionReached {
-                time: t,
-                wheel: WheelId { wheelset: k, side },
-            });
-        }
-        if lane.step >= lane.n_steps {
-            return Some(Outcome::Completed);
-        }
-        None
-    }
-
-    /// The result of a lane's run that ended with `outcome`.
-    fn finish_lane(&self, lane: Lane, outcome: Outcome) -> SimResult {
-        let (k, side) = wheel_of(lane.best.1);
-        SimResult {
-            outcome,
-            max_lift: lane.best.0,
-            max_lift_wheel: WheelId { wheelset: k, side },
-            max_lift_time: lane.best.2,
-            mechanism: lane.best.3,
-            max_stopper_force: lane.max_stop,
-            max_car_y_rel: lane.max_rel,
-            steps: lane.step,
-            time: lane.t,
-            histories: lane.hist,
-            criteria: lane.eval.records,
-        }
+        lane.mon.check(
+            self,
+            &lane.cfg,
+            lane.t,
+            lane.step,
+            &x,
+            &v,
+            &lane.base,
+            &lane.results,
+        )
     }
 
     /// The runs of `jobs` through [`Prepared::run_lanes`], results in the order of `jobs`.

@@ -22,13 +22,13 @@
 
 use super::equilibrium::Prepared;
 use super::model::{dof, wheel_of, N_DOF, N_WHEELS};
-use super::system::CarSystem;
+use super::system::{wheel_height, CarSystem};
 use crate::bridge::deck::DeckMotion;
 use crate::integrate::Zhai;
 use crate::vehicle::criteria::{
     Criterion, CriterionRecord, CriterionSet, Evaluator, Location, Signals,
 };
-use crate::wheel_rail::{Side, WheelRail};
+use crate::wheel_rail::{Side, WheelRail, WheelResult};
 use std::io::Write;
 
 /// Run options.
@@ -303,143 +303,198 @@ impl<C: WheelRail> Prepared<'_, C> {
         }
         let mut zhai = Zhai::new(cfg.dt);
         zhai.init(&mut sys, 0.0, &x0, &[0.0; N_DOF], &self.s0);
-        let mut hist = cfg
-            .record_every
-            .map(|e| Histories::with_capacity((n_steps / e.max(1) as u64 + 2) as usize));
-        let mut best = (0.0f64, 0usize, 0.0f64, Mechanism::None);
-        let mut last_flange = [false; N_WHEELS];
-        let mut max_stop: f64 = 0.0;
-        let mut max_rel: f64 = 0.0;
-        let mut outcome = Outcome::Completed;
+        let mut mon = Monitor::new(self, cfg, n_steps);
         let mut step: u64 = 0;
-        let lift_limit = cfg
-            .stop_at_lift
-            .unwrap_or(crate::vehicle::criteria::DERAIL_LIFT);
-        let mut eval = Evaluator::new(&self.wheel_loads, self.speed, cfg.dt, lift_limit);
-        let evaluate = cfg.evaluate_criteria || cfg.stop_on != CriterionSet::LIFT;
-        loop {
-            let x = zhai.x();
+        let outcome = loop {
             let t = zhai.t();
-            // Divergence.
-            let mut sum = 0.0;
-            for (xi, vi) in x.iter().zip(zhai.v()) {
-                sum += xi + vi;
-            }
-            if !sum.is_finite() {
-                outcome = Outcome::Diverged {
-                    time: t,
-                    cause: DivergenceCause::NonFinite,
-                };
-                break;
-            }
-            let yd = sys.base[0][0];
-            if let Some((i, v)) = diverged(x, yd) {
-                outcome = Outcome::Diverged {
-                    time: t,
-                    cause: DivergenceCause::Displacement { dof: i, value: v },
-                };
-                break;
-            }
-            // Lifts and mechanism.
-            let mut lifts = [0.0; N_WHEELS];
-            let mut crit = None;
-            for w in 0..N_WHEELS {
-                let l = sys.wheel_height(x, w) - self.static_heights[w];
-                lifts[w] = l;
-                let r = &sys.results[w];
-                let in_contact = r.n_patches > 0;
-                if in_contact {
-                    last_flange[w] = r.flange_contact;
-                }
-                if l > best.0 {
-                    let flange = if in_contact {
-                        r.flange_contact
-                    } else {
-                        last_flange[w]
-                    };
-                    let mech = if flange {
-                        Mechanism::FlangeClimb
-                    } else {
-                        Mechanism::RockingLift
-                    };
-                    best = (l, w, t, mech);
-                }
-                if let Some(lim) = cfg.stop_at_lift {
-                    if l >= lim && crit.is_none() {
-                        crit = Some(w);
-                    }
-                }
-            }
-            if evaluate {
-                eval.update(t, &sys.results, &lifts);
-            }
-            if cfg.stop_on != CriterionSet::LIFT {
-                // the stop waits until every criterion of `stop_on` has been exceeded; the
-                // wheel reported is that of the lift, if exceeded, else wheel 0
-                crit = (cfg.stop_at_lift.is_some() && eval.all_exceeded(cfg.stop_on)).then(|| {
-                    match eval.records[Criterion::Lift.index()].first_exceedance {
-                        Some((_, Location::Wheel(w))) => w,
-                        _ => 0,
-                    }
-                });
-            }
-            let rel = (x[dof::CAR_Y] - yd).abs();
-            max_rel = max_rel.max(rel);
-            let mut stop = [0.0; 2];
-            let mut defl = [0.0; 2];
-            for (j, s) in self.model.stoppers.iter().enumerate() {
-                if let Some(i) = *s {
-                    let el = &self.model.elements[i];
-                    defl[j] = el.elongation(x, x).0;
-                    stop[j] = el.static_tension(defl[j]);
-                    max_stop = max_stop.max(stop[j].abs());
-                }
-            }
-            if let (Some(h), Some(e)) = (hist.as_mut(), cfg.record_every) {
-                if step.is_multiple_of(e.max(1) as u64) {
-                    let r0 = &sys.results[0];
-                    let r1 = &sys.results[1];
-                    h.t.push(t);
-                    h.lift.push(lifts);
-                    h.leading_forces
-                        .push([r0.force[1], r0.force[2], r1.force[1], r1.force[2]]);
-                    h.car_y.push(x[dof::CAR_Y]);
-                    h.car_roll.push(x[dof::CAR_PHI]);
-                    h.deck_y.push(yd);
-                    h.stopper.push(stop);
-                    h.wheelset_y.push([0, 1, 2, 3].map(|k| x[dof::wheelset(k)]));
-                    h.stopper_deflection.push(defl);
-                    h.criteria_raw.push(eval.raw);
-                    h.criteria_windowed.push(eval.windowed);
-                }
-            }
-            if let Some(w) = crit {
-                let (k, side) = wheel_of(w);
-                outcome = Outcome::CriterionReached {
-                    time: t,
-                    wheel: WheelId { wheelset: k, side },
-                };
-                break;
-            }
-            if step >= n_steps {
-                break;
+            if let Some(o) = mon.check(
+                self,
+                cfg,
+                t,
+                step,
+                zhai.x(),
+                zhai.v(),
+                &sys.base,
+                &sys.results,
+            ) {
+                break o;
             }
             zhai.step(&mut sys);
             step += 1;
+        };
+        mon.finish(outcome, step, zhai.t())
+    }
+}
+
+/// What a run keeps and checks at the top of every step, shared by the scalar loop
+/// ([`Prepared::run`]) and the lanes ([`Prepared::run_lanes`]): divergence, the lifts and
+/// their mechanism, the criteria and the stop, the stoppers, the histories.
+pub(crate) struct Monitor {
+    n_steps: u64,
+    hist: Option<Histories>,
+    /// Largest lift so far: (lift, wheel, time, mechanism).
+    best: (f64, usize, f64, Mechanism),
+    last_flange: [bool; N_WHEELS],
+    max_stop: f64,
+    max_rel: f64,
+    eval: Evaluator,
+    evaluate: bool,
+}
+
+impl Monitor {
+    /// The monitor of a run of `p` with `cfg` over `n_steps` steps.
+    pub(crate) fn new<C: WheelRail>(p: &Prepared<'_, C>, cfg: &SimConfig, n_steps: u64) -> Self {
+        let lift_limit = cfg
+            .stop_at_lift
+            .unwrap_or(crate::vehicle::criteria::DERAIL_LIFT);
+        Self {
+            n_steps,
+            hist: cfg
+                .record_every
+                .map(|e| Histories::with_capacity((n_steps / e.max(1) as u64 + 2) as usize)),
+            best: (0.0, 0, 0.0, Mechanism::None),
+            last_flange: [false; N_WHEELS],
+            max_stop: 0.0,
+            max_rel: 0.0,
+            eval: Evaluator::new(&p.wheel_loads, p.speed, cfg.dt, lift_limit),
+            evaluate: cfg.evaluate_criteria || cfg.stop_on != CriterionSet::LIFT,
         }
-        let (k, side) = wheel_of(best.1);
+    }
+
+    /// The checks at the top of step `step` (time `t`, state `x`, `v`, rail bases `base`,
+    /// contact results `results` of the evaluation at that state); `Some(outcome)` when the run
+    /// ends there.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn check<C: WheelRail>(
+        &mut self,
+        p: &Prepared<'_, C>,
+        cfg: &SimConfig,
+        t: f64,
+        step: u64,
+        x: &[f64],
+        v: &[f64],
+        base: &[[f64; 4]; N_WHEELS],
+        results: &[WheelResult; N_WHEELS],
+    ) -> Option<Outcome> {
+        // Divergence.
+        let mut sum = 0.0;
+        for (xi, vi) in x.iter().zip(v) {
+            sum += xi + vi;
+        }
+        if !sum.is_finite() {
+            return Some(Outcome::Diverged {
+                time: t,
+                cause: DivergenceCause::NonFinite,
+            });
+        }
+        let yd = base[0][0];
+        if let Some((i, v)) = diverged(x, yd) {
+            return Some(Outcome::Diverged {
+                time: t,
+                cause: DivergenceCause::Displacement { dof: i, value: v },
+            });
+        }
+        // Lifts and mechanism.
+        let mut lifts = [0.0; N_WHEELS];
+        let mut crit = None;
+        for w in 0..N_WHEELS {
+            let l = wheel_height(&p.model, base, x, w) - p.static_heights[w];
+            lifts[w] = l;
+            let r = &results[w];
+            let in_contact = r.n_patches > 0;
+            if in_contact {
+                self.last_flange[w] = r.flange_contact;
+            }
+            if l > self.best.0 {
+                let flange = if in_contact {
+                    r.flange_contact
+                } else {
+                    self.last_flange[w]
+                };
+                let mech = if flange {
+                    Mechanism::FlangeClimb
+                } else {
+                    Mechanism::RockingLift
+                };
+                self.best = (l, w, t, mech);
+            }
+            if let Some(lim) = cfg.stop_at_lift {
+                if l >= lim && crit.is_none() {
+                    crit = Some(w);
+                }
+            }
+        }
+        if self.evaluate {
+            self.eval.update(t, results, &lifts);
+        }
+        if cfg.stop_on != CriterionSet::LIFT {
+            // the stop waits until every criterion of `stop_on` has been exceeded; the
+            // wheel reported is that of the lift, if exceeded, else wheel 0
+            crit = (cfg.stop_at_lift.is_some() && self.eval.all_exceeded(cfg.stop_on)).then(|| {
+                match self.eval.records[Criterion::Lift.index()].first_exceedance {
+                    Some((_, Location::Wheel(w))) => w,
+                    _ => 0,
+                }
+            });
+        }
+        let rel = (x[dof::CAR_Y] - yd).abs();
+        self.max_rel = self.max_rel.max(rel);
+        let mut stop = [0.0; 2];
+        let mut defl = [0.0; 2];
+        for (j, s) in p.model.stoppers.iter().enumerate() {
+            if let Some(i) = *s {
+                let el = &p.model.elements[i];
+                defl[j] = el.elongation(x, x).0;
+                stop[j] = el.static_tension(defl[j]);
+                self.max_stop = self.max_stop.max(stop[j].abs());
+            }
+        }
+        if let (Some(h), Some(e)) = (self.hist.as_mut(), cfg.record_every) {
+            if step.is_multiple_of(e.max(1) as u64) {
+                let r0 = &results[0];
+                let r1 = &results[1];
+                h.t.push(t);
+                h.lift.push(lifts);
+                h.leading_forces
+                    .push([r0.force[1], r0.force[2], r1.force[1], r1.force[2]]);
+                h.car_y.push(x[dof::CAR_Y]);
+                h.car_roll.push(x[dof::CAR_PHI]);
+                h.deck_y.push(yd);
+                h.stopper.push(stop);
+                h.wheelset_y.push([0, 1, 2, 3].map(|k| x[dof::wheelset(k)]));
+                h.stopper_deflection.push(defl);
+                h.criteria_raw.push(self.eval.raw);
+                h.criteria_windowed.push(self.eval.windowed);
+            }
+        }
+        if let Some(w) = crit {
+            let (k, side) = wheel_of(w);
+            return Some(Outcome::CriterionReached {
+                time: t,
+                wheel: WheelId { wheelset: k, side },
+            });
+        }
+        if step >= self.n_steps {
+            return Some(Outcome::Completed);
+        }
+        None
+    }
+
+    /// The result of the run that ended with `outcome` after `steps` steps at `time`.
+    pub(crate) fn finish(self, outcome: Outcome, steps: u64, time: f64) -> SimResult {
+        let (k, side) = wheel_of(self.best.1);
         SimResult {
             outcome,
-            max_lift: best.0,
+            max_lift: self.best.0,
             max_lift_wheel: WheelId { wheelset: k, side },
-            max_lift_time: best.2,
-            mechanism: best.3,
-            max_stopper_force: max_stop,
-            max_car_y_rel: max_rel,
-            steps: step,
-            time: zhai.t(),
-            histories: hist,
-            criteria: eval.records,
+            max_lift_time: self.best.2,
+            mechanism: self.best.3,
+            max_stopper_force: self.max_stop,
+            max_car_y_rel: self.max_rel,
+            steps,
+            time,
+            histories: self.hist,
+            criteria: self.eval.records,
         }
     }
 }

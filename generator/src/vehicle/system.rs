@@ -108,19 +108,11 @@ impl<'a, C: WheelRail, D: DeckSource> CarSystem<'a, C, D> {
         rail_head(self.model, &self.base[w], x, v, w)
     }
 
-    /// Height of wheel `w` at its nominal rolling circle relative to the rail head beneath it,
-    /// `z_w + side a phi_w - z_r` (m), at the state of the last evaluation.
+    /// Height of wheel `w` relative to the rail head beneath it ([`wheel_height`]) at the state
+    /// of the last evaluation.
     #[inline]
     pub fn wheel_height(&self, x: &[f64], w: usize) -> f64 {
-        let k = w / 2;
-        let sg = Side::of_wheel(w).sign();
-        let i = dof::wheelset(k);
-        let zr = if self.model.track.rigid {
-            self.base[w][1]
-        } else {
-            x[dof::rail(w) + 1]
-        };
-        x[i + 1] + sg * self.model.half_spacing * x[i + 2] - zr
+        wheel_height(self.model, &self.base, x, w)
     }
 
     /// Generalised forces (N, N m) at `t`, `x`, `v`, `s` into `q`, internal rates into `sdot`.
@@ -226,6 +218,22 @@ pub fn rail_bases<D: DeckSource>(
         }
     }
     base
+}
+
+/// Height of wheel `w` at its nominal rolling circle relative to the rail head beneath it,
+/// `z_w + side a phi_w - z_r` (m), for one car's coordinates `x` over rail bases `base` (the
+/// base itself on a rigid track, else the wheel's rail oscillator).
+#[inline]
+pub fn wheel_height(model: &Model, base: &[[f64; 4]; N_WHEELS], x: &[f64], w: usize) -> f64 {
+    let k = w / 2;
+    let sg = Side::of_wheel(w).sign();
+    let i = dof::wheelset(k);
+    let zr = if model.track.rigid {
+        base[w][1]
+    } else {
+        x[dof::rail(w) + 1]
+    };
+    x[i + 1] + sg * model.half_spacing * x[i + 2] - zr
 }
 
 /// One car's generalised forces (N, N m) into `q`: gravity, the suspension elements (internal
