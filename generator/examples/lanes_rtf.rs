@@ -50,17 +50,8 @@ fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, f64) {
 }
 
 fn main() {
-    let Some(dir) = fema_case::fema_dir() else {
-        eprintln!("notice: ../shared/records/fema-p695-far-field not found; nothing to time");
+    let Some((dir, n)) = fema_case::timing_args("lanes_rtf") else {
         return;
-    };
-    let n: usize = match std::env::args().nth(1).map(|s| s.parse()) {
-        None => 3,
-        Some(Ok(n)) if n > 0 => n,
-        Some(_) => {
-            eprintln!("usage: lanes_rtf [N]   (N rounds, at least 1)");
-            std::process::exit(2);
-        }
     };
     let recs = match records::read_folder(&dir, ComponentChoice::First) {
         Ok(r) => r,

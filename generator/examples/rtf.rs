@@ -16,17 +16,8 @@ use generator::vehicle::{Prepared, SimConfig, Vehicle};
 use std::time::Instant;
 
 fn main() {
-    let Some(dir) = fema_case::fema_dir() else {
-        eprintln!("notice: ../shared/records/fema-p695-far-field not found; nothing to time");
+    let Some((dir, n)) = fema_case::timing_args("rtf") else {
         return;
-    };
-    let n: usize = match std::env::args().nth(1).map(|s| s.parse()) {
-        None => 3,
-        Some(Ok(n)) if n > 0 => n,
-        Some(_) => {
-            eprintln!("usage: rtf [N]   (N runs, at least 1)");
-            std::process::exit(2);
-        }
     };
     let (name, deck) = match fema_case::fema1_deck(&dir) {
         Ok(case) => case,

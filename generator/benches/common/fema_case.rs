@@ -19,6 +19,25 @@ pub fn fema_dir() -> Option<PathBuf> {
     dir.is_dir().then_some(dir)
 }
 
+/// The records folder and the number of rounds of a timing example (its first argument, default
+/// 3, at least 1). `None` after a notice when the records are not there; a bad count prints the
+/// usage of `program` and exits with code 2.
+pub fn timing_args(program: &str) -> Option<(PathBuf, usize)> {
+    let Some(dir) = fema_dir() else {
+        eprintln!("notice: ../shared/records/fema-p695-far-field not found; nothing to time");
+        return None;
+    };
+    let n: usize = match std::env::args().nth(1).map(|s| s.parse()) {
+        None => 3,
+        Some(Ok(n)) if n > 0 => n,
+        Some(_) => {
+            eprintln!("usage: {program} [N]   (N rounds, at least 1)");
+            std::process::exit(2);
+        }
+    };
+    Some((dir, n))
+}
+
 /// The benchmark case's deck motion and the record's name: the first component of record 1 in
 /// `dir`, scaled to PGA 1 m/s² and then by 2 (as the campaign does), through the campaign's 2 Hz, 5 % SDOF bridge. Errors name the
 /// file (or the folder without records).

@@ -834,6 +834,42 @@ pub fn csv_text(r: &Replay) -> String {
     s
 }
 
+/// A replay chart of the time span `0..t_end` against `y`, its mesh drawn: `y_desc` on the
+/// value axis, `x_desc` (with room for it) on the bottom panel's time axis.
+fn time_panel<'a, 'b>(
+    area: &'a plotters::drawing::DrawingArea<
+        plotters::backend::SVGBackend<'b>,
+        plotters::coord::Shift,
+    >,
+    t_end: f64,
+    y: std::ops::Range<f64>,
+    y_desc: &str,
+    x_desc: Option<&str>,
+) -> Result<
+    plotters::chart::ChartContext<
+        'a,
+        plotters::backend::SVGBackend<'b>,
+        plotters::coord::cartesian::Cartesian2d<
+            plotters::coord::types::RangedCoordf64,
+            plotters::coord::types::RangedCoordf64,
+        >,
+    >,
+    String,
+> {
+    let mut c = plotters::chart::ChartBuilder::on(area)
+        .margin(8)
+        .x_label_area_size(if x_desc.is_some() { 40 } else { 30 })
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..t_end, y)
+        .map_err(|e| e.to_string())?;
+    let mut mesh = c.configure_mesh();
+    if let Some(x) = x_desc {
+        mesh.x_desc(x);
+    }
+    mesh.y_desc(y_desc).draw().map_err(|e| e.to_string())?;
+    Ok(c)
+}
+
 /// Three stacked panels over time: the sensor's acceleration, the running SI with the caution
 /// and stop thresholds, p_f with the levels; vertical lines mark the latched alarms of the
 /// decoded frames (orange caution, red stop). SVG only.
@@ -892,16 +928,14 @@ pub fn plot(
     };
     // acceleration
     let amax = finite_max(&r.input_mps2).max(1e-6) * 1.05;
-    let mut c = ChartBuilder::on(&panels[0])
-        .margin(8)
-        .x_label_area_size(30)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..t_end, -amax..amax)
-        .map_err(|e| err(&e))?;
-    c.configure_mesh()
-        .y_desc("sensor acceleration (m/s2)")
-        .draw()
-        .map_err(|e| err(&e))?;
+    let mut c = time_panel(
+        &panels[0],
+        t_end,
+        -amax..amax,
+        "sensor acceleration (m/s2)",
+        None,
+    )
+    .map_err(|e| err(&e))?;
     c.draw_series(LineSeries::new(
         r.input_mps2.iter().enumerate().map(|(i, &a)| (t(i), a)),
         RGBColor(31, 119, 180).stroke_width(1),
@@ -912,16 +946,8 @@ pub fn plot(
         .max(r.thresholds_m[1].min(10.0 * finite_max(&r.si_m).max(1e-6)))
         .max(1e-6)
         * 1.1;
-    let mut c = ChartBuilder::on(&panels[1])
-        .margin(8)
-        .x_label_area_size(30)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..t_end, 0.0..smax)
-        .map_err(|e| err(&e))?;
-    c.configure_mesh()
-        .y_desc("running SI (m)")
-        .draw()
-        .map_err(|e| err(&e))?;
+    let mut c =
+        time_panel(&panels[1], t_end, 0.0..smax, "running SI (m)", None).map_err(|e| err(&e))?;
     c.draw_series(LineSeries::new(
         r.si_m.iter().enumerate().map(|(i, &s)| (t(i), s)),
         RGBColor(44, 160, 44).stroke_width(2),
@@ -957,17 +983,14 @@ pub fn plot(
         .draw()
         .map_err(|e| err(&e))?;
     // p_f
-    let mut c = ChartBuilder::on(&panels[2])
-        .margin(8)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..t_end, 0.0..1.0)
-        .map_err(|e| err(&e))?;
-    c.configure_mesh()
-        .x_desc("time (s)")
-        .y_desc("derailment probability p_f")
-        .draw()
-        .map_err(|e| err(&e))?;
+    let mut c = time_panel(
+        &panels[2],
+        t_end,
+        0.0..1.0,
+        "derailment probability p_f",
+        Some("time (s)"),
+    )
+    .map_err(|e| err(&e))?;
     c.draw_series(LineSeries::new(
         r.p_f.iter().enumerate().map(|(i, &p)| (t(i), p)),
         RGBColor(148, 103, 189).stroke_width(2),
