@@ -182,12 +182,17 @@ impl Geometry {
             return [none, none];
         }
         let m = i_hi - i_lo;
-        let mut g = [0.0f64; MAX_WHEEL_POINTS];
+        // the gaps of the m points only, not a zeroed array of MAX_WHEEL_POINTS (16 KB of stores
+        // a call)
+        let mut g: heapless::Vec<f64, MAX_WHEEL_POINTS> = heapless::Vec::new();
         let mut k1 = 0;
         for k in 0..m {
             let i = i_lo + k;
             let (qy, qz) = self.trace(pose, w.x(i), w.h[i], w.d1[i]);
-            g[k] = qz - r.value_or(pose.qy + qy, NO_RAIL);
+            // m <= n <= MAX_WHEEL_POINTS, so the push always fits
+            if g.push(qz - r.value_or(pose.qy + qy, NO_RAIL)).is_err() {
+                break;
+            }
             if g[k] < g[k1] {
                 k1 = k;
             }
