@@ -4,9 +4,9 @@
 //! The modules follow the data flow, each using only those listed before it
 //! (`ARCHITECTURE.md`; the layering is checked by a test):
 //!
-//! * foundations: [`units`] (constants, number display), [`grid`] (uniform-grid lookup),
-//!   [`integrate`] (the Zhai explicit integrator), [`plots`] (SVG charts), [`wheel_rail`] (the
-//!   frame conventions and the vehicle-contact interface);
+//! * foundations: [`units`] (constants, number display), [`files`] (the readers' file error),
+//!   [`grid`] (uniform-grid lookup), [`integrate`] (the Zhai explicit integrator), [`plots`]
+//!   (SVG charts), [`wheel_rail`] (the frame conventions and the vehicle-contact interface);
 //! * ground motion: [`spectra`] (intensity measures of sampled motions), [`records`] (readers
 //!   and the built-in suite);
 //! * the structure under the train: [`bridge`] (decoupled SDOF or FE viaduct, the deck's
@@ -19,6 +19,8 @@
 
 // One declaration per group: the order is the layering (rustfmt sorts within a group).
 pub mod units;
+
+pub mod files;
 
 pub mod grid;
 

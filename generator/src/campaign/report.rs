@@ -3,10 +3,11 @@
 //! so the files are byte-identical for identical results.
 
 use crate::campaign::{cv_ranking, FrequencyStats, PairKey, PairResult, IM_NAMES};
+use crate::files::{read_text, FileError};
 use crate::fragility::{fit_piecewise_linear, Lognormal, PiecewiseLinear};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// An optional number as CSV text (empty when absent).
 pub(crate) fn opt(v: Option<f64>) -> String {
@@ -155,29 +156,6 @@ pub fn fragility_csv(stats: &[FrequencyStats]) -> String {
     s
 }
 
-/// A `fragility.csv` that cannot be read back.
-#[derive(Debug, thiserror::Error)]
-pub enum FragilityCsvError {
-    /// The file could not be read.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// A malformed file.
-    #[error("{path}:{line}: {reason}")]
-    Format {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line number.
-        line: usize,
-        /// What is wrong.
-        reason: String,
-    },
-}
-
 /// The bootstrap bands of one frequency of a `fragility.csv`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FragilityBand {
@@ -236,12 +214,8 @@ impl FragilityRow {
 }
 
 /// Reads a campaign's `fragility.csv` ([`parse_fragility_csv`]).
-pub fn read_fragility_csv(path: &Path) -> Result<Vec<FragilityRow>, FragilityCsvError> {
-    let text = std::fs::read_to_string(path).map_err(|source| FragilityCsvError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_fragility_csv(&text, path)
+pub fn read_fragility_csv(path: &Path) -> Result<Vec<FragilityRow>, FileError> {
+    parse_fragility_csv(&read_text(path)?, path)
 }
 
 /// Parses the text of a `fragility.csv` as [`fragility_csv`] writes it: the columns of
@@ -249,15 +223,8 @@ pub fn read_fragility_csv(path: &Path) -> Result<Vec<FragilityRow>, FragilityCsv
 /// in every row as in the header, positive ascending frequencies, each fit and the bootstrap
 /// bands either complete or empty, numbers finite (`mean_si_l_m` may be NaN: no record
 /// derailed). Blank lines are skipped. Every error names `path` and the 1-based line.
-pub fn parse_fragility_csv(
-    text: &str,
-    path: &Path,
-) -> Result<Vec<FragilityRow>, FragilityCsvError> {
-    let err = |line: usize, reason: String| FragilityCsvError::Format {
-        path: path.to_path_buf(),
-        line,
-        reason,
-    };
+pub fn parse_fragility_csv(text: &str, path: &Path) -> Result<Vec<FragilityRow>, FileError> {
+    let err = |line: usize, reason: String| FileError::format(path, line, reason);
     let mut lines = text.lines().enumerate();
     let header: Vec<&str> = match lines.next() {
         Some((_, h)) => h.split(',').map(str::trim).collect(),
@@ -307,7 +274,7 @@ pub fn parse_fragility_csv(
             ));
         }
         // a number: empty is None; NaN only where `nan_ok`
-        let num = |c: usize, nan_ok: bool| -> Result<Option<f64>, FragilityCsvError> {
+        let num = |c: usize, nan_ok: bool| -> Result<Option<f64>, FileError> {
             let s = fields[c];
             if s.is_empty() {
                 return Ok(None);
@@ -317,7 +284,7 @@ pub fn parse_fragility_csv(
                 _ => Err(err(ln, format!("`{}`: `{s}` is not a number", header[c]))),
             }
         };
-        let count = |c: usize| -> Result<usize, FragilityCsvError> {
+        let count = |c: usize| -> Result<usize, FileError> {
             fields[c].parse::<usize>().map_err(|_| {
                 err(
                     ln,
@@ -326,7 +293,7 @@ pub fn parse_fragility_csv(
             })
         };
         // a group of columns: all filled or all empty
-        let group = |cols: &[usize]| -> Result<Option<Vec<f64>>, FragilityCsvError> {
+        let group = |cols: &[usize]| -> Result<Option<Vec<f64>>, FileError> {
             let v = cols
                 .iter()
                 .map(|&c| num(c, false))

@@ -17,31 +17,17 @@
 use std::path::{Path, PathBuf};
 
 use crate::campaign::plots::{self as cp, CriterionAlphas, IdaCurve, PairPoint};
-use crate::campaign::report::{read_fragility_csv, FragilityCsvError};
+use crate::campaign::report::read_fragility_csv;
 use crate::campaign::FrequencyStats;
+use crate::files::{read_text, FileError};
 use crate::plots::PlotError;
 
 /// Why a folder could not be replotted.
 #[derive(Debug, thiserror::Error)]
 pub enum ReplotError {
-    /// A file could not be read.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// A malformed CSV or JSON file.
-    #[error("{path}:{line}: {reason}")]
-    Format {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line number (0: the whole file).
-        line: usize,
-        /// What is wrong.
-        reason: String,
-    },
+    /// A file could not be read, or a malformed CSV or JSON file.
+    #[error(transparent)]
+    File(#[from] FileError),
     /// The table given for a verify plot could not be read.
     #[error("{0}")]
     Table(#[from] crate::campaign::bake::BakeError),
@@ -91,23 +77,14 @@ struct Csv {
 
 impl Csv {
     fn read(path: &Path) -> Result<Csv, ReplotError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ReplotError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_text(path)?;
         let mut lines = text
             .lines()
             .enumerate()
             .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
         let header = match lines.next() {
             Some((_, h)) => h.split(',').map(|c| c.trim().to_string()).collect(),
-            None => {
-                return Err(ReplotError::Format {
-                    path: path.to_path_buf(),
-                    line: 1,
-                    reason: "empty file (expected a header)".into(),
-                })
-            }
+            None => return Err(FileError::format(path, 1, "empty file (expected a header)").into()),
         };
         let rows = lines
             .map(|(i, l)| (i + 1, l.split(',').map(|c| c.trim().to_string()).collect()))
@@ -120,11 +97,7 @@ impl Csv {
     }
 
     fn err(&self, line: usize, reason: String) -> ReplotError {
-        ReplotError::Format {
-            path: self.path.clone(),
-            line,
-            reason,
-        }
+        FileError::format(&self.path, line, reason).into()
     }
 
     fn col(&self, name: &str) -> Result<usize, ReplotError> {
@@ -170,17 +143,6 @@ impl Csv {
                 line,
                 format!("`{f}` in column `{}` is not true/false", self.header[c]),
             )),
-        }
-    }
-}
-
-impl From<FragilityCsvError> for ReplotError {
-    fn from(e: FragilityCsvError) -> Self {
-        match e {
-            FragilityCsvError::Io { path, source } => ReplotError::Io { path, source },
-            FragilityCsvError::Format { path, line, reason } => {
-                ReplotError::Format { path, line, reason }
-            }
         }
     }
 }
@@ -304,22 +266,12 @@ fn read_ida(csv: &Csv, freqs: &[f64]) -> Result<Vec<IdaCurve>, ReplotError> {
 
 /// The criterion (m) of a campaign's `campaign.json`.
 fn read_criterion(path: &Path) -> Result<f64, ReplotError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ReplotError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| ReplotError::Format {
-        path: path.to_path_buf(),
-        line: e.line(),
-        reason: e.to_string(),
-    })?;
+    let text = read_text(path)?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| FileError::format(path, e.line(), e.to_string()))?;
     v["settings"]["criterion"]
         .as_f64()
-        .ok_or_else(|| ReplotError::Format {
-            path: path.to_path_buf(),
-            line: 0,
-            reason: "no settings.criterion".into(),
-        })
+        .ok_or_else(|| FileError::format(path, 0, "no settings.criterion").into())
 }
 
 /// The per-criterion median alpha of a `comparison.csv` (columns `NAME_alpha_m`).
@@ -477,10 +429,7 @@ pub fn replot(
     }
     let mut verify_csvs: Vec<PathBuf> = if want(PlotKind::Verify) {
         std::fs::read_dir(dir)
-            .map_err(|source| ReplotError::Io {
-                path: dir.to_path_buf(),
-                source,
-            })?
+            .map_err(|e| FileError::io(dir, e))?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| is_verify_csv(p))
             .collect()
@@ -580,7 +529,7 @@ mod tests {
         let bad = FRAGILITY.replace("2.5,0.9", "2.5,zero");
         let d = folder("bad", &[("fragility.csv", &bad)]);
         match replot(&d, &[], None) {
-            Err(ReplotError::Format { path, line, reason }) => {
+            Err(ReplotError::File(FileError::Format { path, line, reason })) => {
                 assert!(path.ends_with("fragility.csv"));
                 assert_eq!(line, 2);
                 assert!(

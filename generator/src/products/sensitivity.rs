@@ -16,31 +16,17 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::campaign::report::{opt, read_fragility_csv, FragilityCsvError, FragilityRow};
+use crate::campaign::report::{opt, read_fragility_csv, FragilityRow};
+use crate::files::FileError;
 use crate::fragility::{fit_piecewise_linear, PiecewiseLinear};
 use crate::plots::{grid_charts, Chart, PlotError, Series, PALETTE};
 
 /// Why a comparison could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum SensitivityError {
-    /// A file could not be read.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// A malformed `fragility.csv`.
-    #[error("{path}:{line}: {reason}")]
-    Format {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line number.
-        line: usize,
-        /// What is wrong.
-        reason: String,
-    },
+    /// A file could not be read or written, or a malformed `fragility.csv`.
+    #[error(transparent)]
+    File(#[from] FileError),
     /// Nothing to compare.
     #[error("{0}")]
     Invalid(String),
@@ -56,17 +42,6 @@ pub struct Run {
     pub label: String,
     /// Its fragility, by frequency.
     pub rows: Vec<FragilityRow>,
-}
-
-impl From<FragilityCsvError> for SensitivityError {
-    fn from(e: FragilityCsvError) -> Self {
-        match e {
-            FragilityCsvError::Io { path, source } => SensitivityError::Io { path, source },
-            FragilityCsvError::Format { path, line, reason } => {
-                SensitivityError::Format { path, line, reason }
-            }
-        }
-    }
 }
 
 /// Reads `DIR/fragility.csv` of each `(label, DIR)`; the first is the reference.
@@ -351,13 +326,10 @@ pub fn comparison_plot(runs: &[Run], path: &Path) -> Result<(), SensitivityError
 /// `out`; returns the text table.
 pub fn compare(specs: &[(String, PathBuf)], out: &Path) -> Result<String, SensitivityError> {
     let runs = read_runs(specs)?;
-    std::fs::create_dir_all(out).map_err(|source| SensitivityError::Io {
-        path: out.to_path_buf(),
-        source,
-    })?;
+    std::fs::create_dir_all(out).map_err(|e| FileError::io(out, e))?;
     let write = |name: &str, text: &str| {
         let p = out.join(name);
-        std::fs::write(&p, text).map_err(|source| SensitivityError::Io { path: p, source })
+        std::fs::write(&p, text).map_err(|e| SensitivityError::from(FileError::io(&p, e)))
     };
     let text = comparison_text(&runs);
     write("sensitivity.csv", &comparison_csv(&runs))?;
@@ -412,7 +384,7 @@ mod tests {
         std::fs::write(d.join("fragility.csv"), text).unwrap();
         let specs = [("a".to_string(), d.clone()), ("b".to_string(), d.clone())];
         match read_runs(&specs) {
-            Err(SensitivityError::Format { path, line, reason }) => {
+            Err(SensitivityError::File(FileError::Format { path, line, reason })) => {
                 assert_eq!((path, line), (d.join("fragility.csv"), 2));
                 assert!(reason.contains("n_records"), "{reason}");
             }
