@@ -451,7 +451,7 @@ fn the_anti_roll_bar_resists_relative_roll_only() {
     let v = Vehicle::default_set();
     let m = model(&v);
     let bars: Vec<_> = m
-        .elements
+        .elements()
         .iter()
         .filter(|e| e.kind == generator::vehicle::elements::Kind::AntiRoll)
         .collect();

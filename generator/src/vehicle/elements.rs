@@ -22,6 +22,9 @@ use wide::{f64x4, CmpGt, CmpLe, CmpLt};
 pub const MAX_G: usize = 10;
 /// Length of the padded coordinate arrays of the element loop (a power of two above `N_DOF`).
 pub const PAD: usize = 64;
+/// The first spare slot of the padded arrays: above every coordinate of the model
+/// (`super::model::N_DOF`), room for [`MAX_G`] spare entries below [`PAD`].
+pub const SPARE: usize = PAD - MAX_G;
 
 /// Piecewise-linear, odd damper law with a fixed-size table (no heap in the time loop).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -274,7 +277,8 @@ impl Element {
     /// An element with no coordinates yet.
     pub fn new(law: Law, kind: Kind) -> Self {
         Self {
-            idx: [0; MAX_G],
+            // entries not yet used point at spare slots (see `elongation_fixed`)
+            idx: std::array::from_fn(|i| (SPARE + i) as u16),
             g: [0.0; MAX_G],
             n: 0,
             law,
@@ -317,26 +321,43 @@ impl Element {
         (d, dv)
     }
 
-    /// [`Element::elongation`] on interleaved, padded `(x, v)` pairs (index masked, so no bounds
-    /// checks; the same operations in the same order, so the same bits).
+    /// Number of entries of `G`.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// True when `G` has no entry.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Elongation and rate `(G . x, G . v)` from the padded pairs `xv[j] = [x_j, v_j]` (index
+    /// masked, so no bounds checks), over the first `W >= len()` entries: a fixed count that the
+    /// compiler unrolls into straight-line code, with no loop branch that depends on the
+    /// element. The entries past the row's own have coefficient 0 and point at spare slots,
+    /// which are zero in `xv`: each adds `+0` to a sum that started at `+0` and so is never
+    /// `-0`, which leaves its bits unchanged, so the result is that of [`Element::elongation`].
     #[inline(always)]
-    pub fn elongation_padded(&self, xv: &[[f64; 2]; PAD]) -> (f64, f64) {
-        let n = self.n.min(MAX_G);
+    pub fn elongation_fixed<const W: usize>(&self, xv: &[[f64; 2]; PAD]) -> (f64, f64) {
+        const { assert!(W <= MAX_G) };
+        debug_assert!(self.n <= W);
         let (mut d, mut dv) = (0.0, 0.0);
-        for (&j, &g) in self.idx[..n].iter().zip(&self.g[..n]) {
-            let p = xv[usize::from(j) & (PAD - 1)];
-            d += g * p[0];
-            dv += g * p[1];
+        for i in 0..W {
+            let p = xv[usize::from(self.idx[i]) & (PAD - 1)];
+            d += self.g[i] * p[0];
+            dv += self.g[i] * p[1];
         }
         (d, dv)
     }
 
-    /// Adds `-F G` to the padded generalised forces `q` (index masked, so no bounds checks).
+    /// Adds `-F G` to the padded generalised forces `q` (index masked), over the first
+    /// `W >= len()` entries; the spare entries add to spare slots of `q`, which the caller
+    /// never reads.
     #[inline(always)]
-    pub fn apply_padded(&self, f: f64, q: &mut [f64; PAD]) {
-        let n = self.n.min(MAX_G);
-        for (&j, &g) in self.idx[..n].iter().zip(&self.g[..n]) {
-            q[usize::from(j) & (PAD - 1)] -= f * g;
+    pub fn apply_fixed<const W: usize>(&self, f: f64, q: &mut [f64; PAD]) {
+        const { assert!(W <= MAX_G) };
+        for i in 0..W {
+            q[usize::from(self.idx[i]) & (PAD - 1)] -= f * self.g[i];
         }
     }
 
@@ -403,6 +424,56 @@ impl Element {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A row of six entries at fixed widths from 6 to MAX_G, against the row's own sum and
+    /// forces: the spare entries leave the bits, signed zeros included.
+    #[test]
+    fn fixed_width_rows_sum_as_the_row_itself() {
+        let mut el = Element::new(
+            Law::Gap {
+                gap: 0.0,
+                spring: DamperLaw::linear(1.0),
+            },
+            Kind::Secondary,
+        );
+        for (j, g) in [
+            (3, 0.5),
+            (0, -1.25),
+            (7, 2.0),
+            (12, -0.75),
+            (20, 1.0),
+            (46, -3.0),
+        ] {
+            el.add(j, g);
+        }
+        assert_eq!(el.len(), 6);
+        let mut xv = [[0.0; 2]; PAD];
+        let mut x = [0.0; 47];
+        let mut v = [0.0; 47];
+        for trial in 0..4 {
+            for j in 0..47 {
+                let t = (trial * 47 + j) as f64;
+                x[j] = match trial {
+                    0 => -0.0,
+                    1 => 0.0,
+                    _ => (t * 0.37).sin() * 1e-3,
+                };
+                v[j] = if trial == 0 { 0.0 } else { -x[j] };
+                xv[j] = [x[j], v[j]];
+            }
+            let want = el.elongation(&x, &v);
+            let bits = |(a, b): (f64, f64)| (a.to_bits(), b.to_bits());
+            assert_eq!(bits(el.elongation_fixed::<6>(&xv)), bits(want));
+            assert_eq!(bits(el.elongation_fixed::<8>(&xv)), bits(want));
+            assert_eq!(bits(el.elongation_fixed::<MAX_G>(&xv)), bits(want));
+            let mut q = [1.0; PAD];
+            el.apply_fixed::<MAX_G>(2.0, &mut q);
+            for j in 0..47 {
+                let g = el.row().find(|r| r.0 == j).map_or(0.0, |r| r.1);
+                assert_eq!(q[j].to_bits(), (1.0 - 2.0 * g).to_bits(), "slot {j}");
+            }
+        }
+    }
 
     #[test]
     fn yaw_damper_law_and_inverse() {

@@ -161,7 +161,7 @@ fn track_rigid(m: &Model) -> bool {
 fn relaxed_states(model: &Model, x: &[f64; N_DOF]) -> Vec<f64> {
     let mut s = vec![0.0; model.n_internal];
     let zero = [0.0; N_DOF];
-    for el in &model.elements {
+    for el in model.elements() {
         if let super::elements::Law::Maxwell { state, .. } = el.law {
             s[state] = el.elongation(x, &zero).0;
         }

@@ -261,7 +261,7 @@ impl<C: WheelRail> Prepared<'_, C> {
         for i in 0..N_DOF {
             qq[i] = f64x4::splat(m.gravity[i]);
         }
-        for el in &m.elements {
+        for el in m.elements() {
             let (mut d, mut dv) = (zero, zero);
             for (j, g) in el.row() {
                 let p = xv[j & (PAD - 1)];

@@ -16,13 +16,13 @@
 //! spring, car/8 + frame/4 per axle box), so the nominal geometry is in equilibrium apart from
 //! the contact and rail compression, which [`super::equilibrium`] solves for.
 
-use super::elements::{DamperLaw, Element, Kind, Law, PAD};
+use super::elements::{DamperLaw, Element, Kind, Law, MAX_G, PAD, SPARE};
 use super::params::Vehicle;
 use crate::track::{RailOscillators, TrackParams};
 use crate::units::GRAVITY;
 use crate::wheel_rail::Side;
 
-const _: () = assert!(N_DOF <= PAD && PAD.is_power_of_two());
+const _: () = assert!(N_DOF <= SPARE && PAD.is_power_of_two());
 
 /// Number of vehicle coordinates.
 pub const N_VEHICLE: usize = 31;
@@ -127,6 +127,20 @@ fn add_point(el: &mut Element, body: Body, r: [f64; 3], axis: Axis, sign: f64) {
                 el.add(it, -sign * rx);
             }
         }
+    }
+}
+
+/// The three elements of a spring set at `p` along x, y and z (in that order).
+fn push_xyz(
+    elements: &mut Vec<Element>,
+    laws: [Law; 3],
+    kind: Kind,
+    p: [f64; 3],
+    a: (Body, [f64; 3]),
+    b: (Body, [f64; 3]),
+) {
+    for (law, axis) in laws.into_iter().zip([Axis::X, Axis::Y, Axis::Z]) {
+        elements.push(point_element(law, kind, p, a, b, axis));
     }
 }
 
@@ -244,8 +258,10 @@ pub struct Model {
     pub mass: [f64; N_DOF],
     /// Generalised gravity forces (N).
     pub gravity: [f64; N_DOF],
-    /// Suspension elements.
-    pub elements: Vec<Element>,
+    /// Suspension elements (fixed after construction: see [`Model::elements`]).
+    elements: Vec<Element>,
+    /// The most entries of an element's `G` (the element loop's fixed row width).
+    row_width: usize,
     /// Number of internal (Maxwell) states.
     pub n_internal: usize,
     /// Rail oscillators (same under every wheel).
@@ -271,6 +287,11 @@ pub struct Model {
 }
 
 impl Model {
+    /// The suspension elements, in the order the element loop adds their forces.
+    pub fn elements(&self) -> &[Element] {
+        &self.elements
+    }
+
     /// Assembles the model of `v` on `track`, with wheel geometry `r0` (m) and `half_spacing` (m)
     /// from the contact model.
     pub fn new(v: &Vehicle, track: &TrackParams, r0: f64, half_spacing: f64) -> Self {
@@ -329,30 +350,12 @@ impl Model {
                 let a = (Body::Wheelset(k), ws_cg);
                 let b = (Body::Bogie(j), frame_cg);
                 let pr = &v.primary;
-                elements.push(point_element(
+                let laws = [
                     kv(pr.kx, 0.0, &pr.cx),
-                    Kind::Primary,
-                    p,
-                    a,
-                    b,
-                    Axis::X,
-                ));
-                elements.push(point_element(
                     kv(pr.ky, 0.0, &pr.cy),
-                    Kind::Primary,
-                    p,
-                    a,
-                    b,
-                    Axis::Y,
-                ));
-                elements.push(point_element(
                     kv(pr.kz, p_primary, &pr.cz),
-                    Kind::Primary,
-                    p,
-                    a,
-                    b,
-                    Axis::Z,
-                ));
+                ];
+                push_xyz(&mut elements, laws, Kind::Primary, p, a, b);
                 geometric_stiffness(&mut kg, p_primary, p, a, b);
                 if let Some(d) = &pr.cz_series {
                     let law = maxwell(d, &mut n_internal);
@@ -369,30 +372,12 @@ impl Model {
             for s in [1.0, -1.0] {
                 let p = [bogie_x[j], s * g.secondary_half_span, g.secondary_height];
                 let none = super::params::DamperCurve::linear(0.0);
-                elements.push(point_element(
+                let laws = [
                     kv(se.kx, 0.0, &none),
-                    Kind::Secondary,
-                    p,
-                    a,
-                    b,
-                    Axis::X,
-                ));
-                elements.push(point_element(
                     kv(se.ky, 0.0, &se.cy),
-                    Kind::Secondary,
-                    p,
-                    a,
-                    b,
-                    Axis::Y,
-                ));
-                elements.push(point_element(
                     kv(se.kz, p_secondary, &se.cz),
-                    Kind::Secondary,
-                    p,
-                    a,
-                    b,
-                    Axis::Z,
-                ));
+                ];
+                push_xyz(&mut elements, laws, Kind::Secondary, p, a, b);
                 geometric_stiffness(&mut kg, p_secondary, p, a, b);
                 if let Some(d) = &se.cy_series {
                     let law = maxwell(d, &mut n_internal);
@@ -433,6 +418,7 @@ impl Model {
         Self {
             mass,
             gravity,
+            row_width: elements.iter().map(Element::len).max().unwrap_or(0),
             elements,
             n_internal,
             rails,
@@ -459,19 +445,41 @@ impl Model {
     ) {
         // Padded copies: the element loop then indexes without bounds checks (the element rows
         // only name coordinates below N_DOF, checked in `Element::add` via u16 and here).
-        let n = x.len().min(v.len()).min(PAD);
+        // rows of at most 5 entries are those of the point elements between two bodies along
+        // x or z and of the anti-roll bars; 6 along y
+        match self.row_width {
+            0..=5 => self.add_element_forces_w::<5>(x, v, s, q, sdot),
+            6 => self.add_element_forces_w::<6>(x, v, s, q, sdot),
+            _ => self.add_element_forces_w::<MAX_G>(x, v, s, q, sdot),
+        }
+    }
+
+    /// [`Model::add_element_forces`] with rows of `W` entries (at least [`Model::row_width`]).
+    #[inline(always)]
+    fn add_element_forces_w<const W: usize>(
+        &self,
+        x: &[f64],
+        v: &[f64],
+        s: &[f64],
+        q: &mut [f64],
+        sdot: &mut [f64],
+    ) {
+        // Padded copies: the element loop then indexes without bounds checks (the element rows
+        // only name coordinates below N_DOF, checked in `Element::add` via u16 and here; the
+        // slots from N_DOF up stay zero for the rows' spare entries).
+        let n = x.len().min(v.len()).min(N_DOF);
         let mut xv = [[0.0; 2]; PAD];
         for (p, (&xi, &vi)) in xv.iter_mut().zip(x[..n].iter().zip(&v[..n])) {
             *p = [xi, vi];
         }
-        let nq = q.len().min(PAD);
+        let nq = q.len().min(N_DOF);
         let mut qq = [0.0; PAD];
         qq[..nq].copy_from_slice(&q[..nq]);
         for el in &self.elements {
             debug_assert!(el.row().all(|(j, _)| j < n && j < nq));
-            let (d, dv) = el.elongation_padded(&xv);
+            let (d, dv) = el.elongation_fixed::<W>(&xv);
             let f = el.tension(d, dv, s, sdot);
-            el.apply_padded(f, &mut qq);
+            el.apply_fixed::<W>(f, &mut qq);
         }
         for &(i, j, k) in &self.geometric {
             let (i, j) = (usize::from(i) & (PAD - 1), usize::from(j) & (PAD - 1));
@@ -580,6 +588,52 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The element loop (fixed row width, padded arrays) against the forces assembled entry by
+    /// entry from each element's own row, bit for bit, on states that include signed zeros.
+    #[test]
+    fn the_fixed_width_element_loop_gives_the_bits_of_the_plain_assembly() {
+        for name in ["crh380a", "crh380a-v6", "zhai-passenger"] {
+            let v = Vehicle::load(name).unwrap();
+            let m = Model::new(&v, &TrackParams::default(), 0.43, 0.7465);
+            assert!(m.row_width <= 5, "{name}: rows of {}", m.row_width);
+            let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+            let mut next = || {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                match seed % 5 {
+                    0 => 0.0,
+                    1 => -0.0,
+                    _ => (seed >> 11) as f64 / (1u64 << 53) as f64 * 0.02 - 0.01,
+                }
+            };
+            for _ in 0..50 {
+                let x: Vec<f64> = (0..N_DOF).map(|_| next()).collect();
+                let v: Vec<f64> = (0..N_DOF).map(|_| 10.0 * next()).collect();
+                let s: Vec<f64> = (0..m.n_internal).map(|_| next()).collect();
+                let q0: Vec<f64> = (0..N_DOF).map(|_| 1e4 * next()).collect();
+                let mut q = q0.clone();
+                let mut sd = vec![0.0; m.n_internal];
+                m.add_element_forces(&x, &v, &s, &mut q, &mut sd);
+                let mut q_ref = q0.clone();
+                let mut sd_ref = vec![0.0; m.n_internal];
+                for el in m.elements() {
+                    let (d, dv) = el.elongation(&x, &v);
+                    let f = el.tension(d, dv, &s, &mut sd_ref);
+                    for (j, g) in el.row() {
+                        q_ref[j] -= f * g;
+                    }
+                }
+                for &(i, j, k) in &m.geometric {
+                    q_ref[usize::from(i)] -= k * x[usize::from(j)];
+                }
+                let bits = |a: &[f64]| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&q), bits(&q_ref), "{name}");
+                assert_eq!(bits(&sd), bits(&sd_ref), "{name}");
+            }
+        }
+    }
 
     #[test]
     fn element_counts_and_names() {

@@ -443,7 +443,7 @@ impl Monitor {
         let mut defl = [0.0; 2];
         for (j, s) in p.model.stoppers.iter().enumerate() {
             if let Some(i) = *s {
-                let el = &p.model.elements[i];
+                let el = &p.model.elements()[i];
                 defl[j] = el.elongation(x, x).0;
                 stop[j] = el.static_tension(defl[j]);
                 self.max_stop = self.max_stop.max(stop[j].abs());
