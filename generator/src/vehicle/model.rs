@@ -443,10 +443,8 @@ impl Model {
         q: &mut [f64],
         sdot: &mut [f64],
     ) {
-        // Padded copies: the element loop then indexes without bounds checks (the element rows
-        // only name coordinates below N_DOF, checked in `Element::add` via u16 and here).
-        // rows of at most 5 entries are those of the point elements between two bodies along
-        // x or z and of the anti-roll bars; 6 along y
+        // the built-in cars' widest rows have 5 entries; a lateral element between two bodies
+        // has at most 6 (sway, roll and yaw of each)
         match self.row_width {
             0..=5 => self.add_element_forces_w::<5>(x, v, s, q, sdot),
             6 => self.add_element_forces_w::<6>(x, v, s, q, sdot),
