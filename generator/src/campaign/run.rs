@@ -24,6 +24,7 @@ use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 /// The records of a campaign, scaled to PGA = 1 m/s² (and truncated if asked).
 pub fn load_records(s: &CampaignSettings) -> Result<Vec<Record>, RunError> {
@@ -223,12 +224,56 @@ impl PairModel for RealModel<'_> {
     }
 }
 
+/// How often a campaign whose stderr is not a terminal writes a progress line.
+pub const LOG_PROGRESS_EVERY: Duration = Duration::from_secs(30);
+
+/// Progress lines for a log, where the bar does not draw: pairs done of the shard's, the time
+/// since the start and the time left at the rate so far, at most every [`LOG_PROGRESS_EVERY`].
+struct LogProgress {
+    start: Instant,
+    last: std::sync::Mutex<Instant>,
+    done: std::sync::atomic::AtomicUsize,
+    done_before: usize,
+    total: usize,
+}
+
+impl LogProgress {
+    fn new(done_before: usize, total: usize) -> LogProgress {
+        let now = Instant::now();
+        LogProgress {
+            start: now,
+            last: std::sync::Mutex::new(now),
+            done: std::sync::atomic::AtomicUsize::new(done_before),
+            done_before,
+            total,
+        }
+    }
+
+    /// One more pair finished: the line to write, if one is due.
+    fn pair_done_at(&self, now: Instant) -> Option<String> {
+        let n = self.done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+        let mut last = self.last.lock().ok()?;
+        if now.duration_since(*last) < LOG_PROGRESS_EVERY {
+            return None;
+        }
+        *last = now;
+        let elapsed = now.duration_since(self.start).as_secs_f64();
+        let rate = (n - self.done_before) as f64 / elapsed;
+        Some(format!(
+            "campaign: {n}/{} pairs, {elapsed:.0} s, about {:.0} s left",
+            self.total,
+            (self.total - n.min(self.total)) as f64 / rate
+        ))
+    }
+}
+
 /// Options of one campaign run that do not change its results.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     /// Worker threads (none: rayon's default).
     pub threads: Option<usize>,
-    /// Show a progress bar.
+    /// Show progress: a bar on a terminal, else (a log, a Slurm job) a line on stderr every
+    /// [`LOG_PROGRESS_EVERY`].
     pub progress: bool,
     /// Stop with an error after this many newly finished pairs (to test failure handling).
     pub fail_after_pairs: Option<usize>,
@@ -304,7 +349,9 @@ pub fn run_shard(
         &s.criteria,
     )?;
     let done_before = pairs.iter().filter(|k| ck.contains(k)).count();
-    let bar = if opts.progress {
+    let to_log = opts.progress && !std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let log = to_log.then(|| LogProgress::new(done_before, pairs.len()));
+    let bar = if opts.progress && !to_log {
         let b = indicatif::ProgressBar::new(pairs.len() as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template(
@@ -321,6 +368,9 @@ pub fn run_shard(
     let fail_after = opts.fail_after_pairs;
     let work = |model: &RealModel| {
         campaign::run_pairs_on(model, &s.ida, &s.criteria, &pairs, ck, |k| {
+            if let Some(line) = log.as_ref().and_then(|l| l.pair_done_at(Instant::now())) {
+                eprintln!("{line}");
+            }
             bar.inc(1);
             bar.set_message(format!(
                 "record {} f {:.2} Hz",
@@ -702,4 +752,25 @@ fn summary_text(
     }
     let _ = write!(s, "\nmean-SI_L rule:\n{eq}");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_progress_writes_a_line_every_interval_with_the_rate_of_this_run() {
+        // 10 pairs finished before (a resumed run) of 110
+        let p = LogProgress::new(10, 110);
+        let t0 = p.start;
+        assert_eq!(p.pair_done_at(t0 + Duration::from_secs(5)), None);
+        assert_eq!(p.pair_done_at(t0 + Duration::from_secs(29)), None);
+        // 3 pairs in 30 s: 97 left at 0.1 pairs/s
+        assert_eq!(
+            p.pair_done_at(t0 + Duration::from_secs(30)).as_deref(),
+            Some("campaign: 13/110 pairs, 30 s, about 970 s left")
+        );
+        assert_eq!(p.pair_done_at(t0 + Duration::from_secs(59)), None);
+        assert!(p.pair_done_at(t0 + Duration::from_secs(60)).is_some());
+    }
 }
