@@ -98,10 +98,11 @@ pub struct SampledProfile {
 }
 
 impl SampledProfile {
-    /// Samples a closed-form profile `f(x) -> (h, h', h'')` on `[x0, x1]` with spacing `dx`.
-    pub fn from_fn(x0: f64, x1: f64, dx: f64, f: impl Fn(f64) -> (f64, f64, f64)) -> Self {
+    /// A profile on the grid `x0 + i dx` up to `x1`, without samples yet, and the number of
+    /// grid points.
+    fn empty_grid(x0: f64, x1: f64, dx: f64) -> (SampledProfile, usize) {
         let n = ((x1 - x0) / dx).floor() as usize + 1;
-        let mut p = SampledProfile {
+        let p = SampledProfile {
             x0,
             dx,
             inv_dx: 1.0 / dx,
@@ -109,6 +110,12 @@ impl SampledProfile {
             d1: Vec::with_capacity(n),
             d2: Vec::with_capacity(n),
         };
+        (p, n)
+    }
+
+    /// Samples a closed-form profile `f(x) -> (h, h', h'')` on `[x0, x1]` with spacing `dx`.
+    pub fn from_fn(x0: f64, x1: f64, dx: f64, f: impl Fn(f64) -> (f64, f64, f64)) -> Self {
+        let (mut p, n) = SampledProfile::empty_grid(x0, x1, dx);
         for i in 0..n {
             let (h, d1, d2) = f(x0 + i as f64 * dx);
             p.h.push(h);
@@ -196,15 +203,7 @@ impl SampledProfile {
         if !(x1 > x0) {
             return Err(ContactError::ProfileTooShort { points: pts.len() });
         }
-        let n = ((x1 - x0) / dx).floor() as usize + 1;
-        let mut out = SampledProfile {
-            x0,
-            dx,
-            inv_dx: 1.0 / dx,
-            h: Vec::with_capacity(n),
-            d1: Vec::with_capacity(n),
-            d2: Vec::with_capacity(n),
-        };
+        let (mut out, n) = SampledProfile::empty_grid(x0, x1, dx);
         let mut lo = 0usize;
         for i in 0..n {
             let xc = x0 + i as f64 * dx;
