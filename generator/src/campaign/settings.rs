@@ -312,24 +312,16 @@ pub enum RunError {
     /// Plotting.
     #[error(transparent)]
     Plot(#[from] crate::plots::PlotError),
-    /// I/O.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
-    },
+    /// A file could not be read or written.
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
     /// Invalid settings or inputs.
     #[error("{0}")]
     Invalid(String),
 }
 
 pub(crate) fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
-    move |source| RunError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
+    move |source| crate::files::FileError::io(path, source).into()
 }
 
 /// The description of a campaign written beside its checkpoint (`campaign.json`).
