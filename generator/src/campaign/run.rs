@@ -232,7 +232,6 @@ pub const LOG_PROGRESS_EVERY: Duration = Duration::from_secs(30);
 struct LogProgress {
     start: Instant,
     last: std::sync::Mutex<Instant>,
-    done: std::sync::atomic::AtomicUsize,
     done_before: usize,
     total: usize,
 }
@@ -243,22 +242,22 @@ impl LogProgress {
         LogProgress {
             start: now,
             last: std::sync::Mutex::new(now),
-            done: std::sync::atomic::AtomicUsize::new(done_before),
             done_before,
             total,
         }
     }
 
-    /// One more pair finished: the line to write, if one is due.
-    fn pair_done_at(&self, now: Instant) -> Option<String> {
-        let n = self.done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+    /// The line to write at `now`, if one is due, when `fresh >= 1` pairs have finished in
+    /// this run.
+    fn line_at(&self, now: Instant, fresh: usize) -> Option<String> {
+        let n = self.done_before + fresh;
         let mut last = self.last.lock().ok()?;
         if now.duration_since(*last) < LOG_PROGRESS_EVERY {
             return None;
         }
         *last = now;
         let elapsed = now.duration_since(self.start).as_secs_f64();
-        let rate = (n - self.done_before) as f64 / elapsed;
+        let rate = fresh as f64 / elapsed;
         Some(format!(
             "campaign: {n}/{} pairs, {elapsed:.0} s, about {:.0} s left",
             self.total,
@@ -368,7 +367,8 @@ pub fn run_shard(
     let fail_after = opts.fail_after_pairs;
     let work = |model: &RealModel| {
         campaign::run_pairs_on(model, &s.ida, &s.criteria, &pairs, ck, |k| {
-            if let Some(line) = log.as_ref().and_then(|l| l.pair_done_at(Instant::now())) {
+            let n = fresh.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+            if let Some(line) = log.as_ref().and_then(|l| l.line_at(Instant::now(), n)) {
                 eprintln!("{line}");
             }
             bar.inc(1);
@@ -377,7 +377,6 @@ pub fn run_shard(
                 k.record + 1,
                 s.freqs[k.freq as usize]
             ));
-            let n = fresh.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
             if fail_after.is_some_and(|m| n >= m) {
                 eprintln!("failing on purpose after {n} finished pairs (--fail-after-pairs)");
                 std::process::exit(3);
@@ -763,14 +762,14 @@ mod tests {
         // 10 pairs finished before (a resumed run) of 110
         let p = LogProgress::new(10, 110);
         let t0 = p.start;
-        assert_eq!(p.pair_done_at(t0 + Duration::from_secs(5)), None);
-        assert_eq!(p.pair_done_at(t0 + Duration::from_secs(29)), None);
+        assert_eq!(p.line_at(t0 + Duration::from_secs(5), 1), None);
+        assert_eq!(p.line_at(t0 + Duration::from_secs(29), 2), None);
         // 3 pairs in 30 s: 97 left at 0.1 pairs/s
         assert_eq!(
-            p.pair_done_at(t0 + Duration::from_secs(30)).as_deref(),
+            p.line_at(t0 + Duration::from_secs(30), 3).as_deref(),
             Some("campaign: 13/110 pairs, 30 s, about 970 s left")
         );
-        assert_eq!(p.pair_done_at(t0 + Duration::from_secs(59)), None);
-        assert!(p.pair_done_at(t0 + Duration::from_secs(60)).is_some());
+        assert_eq!(p.line_at(t0 + Duration::from_secs(59), 4), None);
+        assert!(p.line_at(t0 + Duration::from_secs(60), 5).is_some());
     }
 }
