@@ -5,8 +5,9 @@
 //! (`ARCHITECTURE.md`; the layering is checked by a test):
 //!
 //! * foundations: [`units`] (constants, number display), [`files`] (the readers' file error),
-//!   [`grid`] (uniform-grid lookup), [`integrate`] (the Zhai explicit integrator), [`plots`]
-//!   (SVG charts), [`wheel_rail`] (the frame conventions and the vehicle-contact interface);
+//!   [`grid`] (uniform-grid lookup), [`real`] (one formula on `f64` and on four lanes),
+//!   [`integrate`] (the Zhai explicit integrator), [`plots`] (SVG charts), [`wheel_rail`] (the
+//!   frame conventions and the vehicle-contact interface);
 //! * ground motion: [`spectra`] (intensity measures of sampled motions), [`records`] (readers
 //!   and the built-in suite);
 //! * the structure under the train: [`bridge`] (decoupled SDOF or FE viaduct, the deck's
@@ -23,6 +24,8 @@ pub mod units;
 pub mod files;
 
 pub mod grid;
+
+pub mod real;
 
 pub mod integrate;
 

@@ -13,6 +13,8 @@
 //!   `beta <= 3`, else `mu N`; `Fx, Fy, Mz` scaled by `F'/F` (the Zhai-convention variant that also
 //!   scales the spin moment).
 
+use crate::real::Real;
+
 /// Kalker's table rows: a/b 0.1..1.0 then b/a 0.9..0.1; per row C11, C22, C23, C33 at nu = 0,
 /// 0.25, 0.5 (docs/PARAMETERS.md section 4.3, from OpenVSD `WRcontForce.cpp`).
 #[allow(clippy::approx_constant)] // tabulated values, not pi
@@ -179,17 +181,18 @@ impl Kalker {
 /// Shen-Hedrick-Elkins scale factor `F'/F` for a linear resultant `f` (N) and limit `mu_n` (N):
 /// `1 - beta/3 + beta²/27` for `beta = f/mu_n <= 3`, `1/beta` above; 1 for `f = 0`, 0 if `mu_n <= 0`.
 #[inline]
-#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub fn she_scale(f: f64, mu_n: f64) -> f64 {
-    if !(mu_n > 0.0) {
-        return 0.0;
-    }
+    she_scale_of(f, mu_n)
+}
+
+/// [`she_scale`] on any [`Real`] (the lanes of a vector each as the scalar).
+#[inline(always)]
+pub fn she_scale_of<T: Real>(f: T, mu_n: T) -> T {
     let beta = f / mu_n;
-    if beta <= 3.0 {
-        1.0 - beta * (1.0 / 3.0) + beta * beta * (1.0 / 27.0)
-    } else {
-        1.0 / beta
-    }
+    let poly = T::splat(1.0) - beta * T::splat(1.0 / 3.0) + beta * beta * T::splat(1.0 / 27.0);
+    let far = T::splat(1.0) / beta;
+    let scale = T::select(beta.le(T::splat(3.0)), poly, far);
+    T::select(mu_n.gt(T::splat(0.0)), scale, T::splat(0.0))
 }
 
 /// Saturated creep forces `[Fx, Fy, Mz]` (N, N, N m) on the wheel of one patch.
@@ -202,15 +205,19 @@ pub fn she_scale(f: f64, mu_n: f64) -> f64 {
 /// `V (Fx xi_x + Fy xi_y + Mz xi_sp)` is never positive (the C23 terms cancel).
 #[inline]
 pub fn creep_forces(k: &[f64; 4], x: f64, mu: f64, xi: [f64; 3]) -> [f64; 3] {
-    if !(x > 0.0) {
-        return [0.0; 3];
-    }
+    creep_forces_of(k, x, mu, xi)
+}
+
+/// [`creep_forces`] on any [`Real`] (the lanes of a vector each as the scalar).
+#[inline(always)]
+pub fn creep_forces_of<T: Real>(k: &[T; 4], x: T, mu: T, xi: [T; 3]) -> [T; 3] {
     let n = x * x.sqrt();
     let fx = -k[0] * x * xi[0];
     let fy = -k[1] * x * xi[1] - k[2] * n * xi[2];
     let mz = k[2] * n * xi[1] - k[3] * x * x * xi[2];
-    let eps = she_scale((fx * fx + fy * fy).sqrt(), mu * n);
-    [fx * eps, fy * eps, mz * eps]
+    let eps = she_scale_of((fx * fx + fy * fy).sqrt(), mu * n);
+    let in_contact = x.gt(T::splat(0.0));
+    [fx * eps, fy * eps, mz * eps].map(|v| T::select(in_contact, v, T::splat(0.0)))
 }
 
 /// Saturated resultant `F'(F)` (N) of Shen-Hedrick-Elkins.

@@ -79,6 +79,7 @@ pub mod geometry;
 mod nonlinear;
 pub mod normal;
 pub mod normal_only;
+mod patch_forces;
 pub mod profile;
 pub mod simple;
 pub mod tables;

@@ -2,12 +2,14 @@
 //! [`crate::contact`]: per wheel, the trace-line geometry (tables or direct search), Hertz
 //! normal forces and Kalker + Shen-Hedrick-Elkins creep forces, with their patch records.
 use std::sync::{Arc, Mutex};
+use wide::f64x4;
 
 use crate::wheel_rail::{ContactPatch, RailState, Side, WheelRail, WheelResult, WheelsetState};
 
-use super::creep::{creep_forces, Kalker};
+use super::creep::Kalker;
 use super::geometry::{self, Geometry, RawContact, SearchPose};
 use super::normal::{HertzTable, NormalLaw};
+use super::patch_forces::{patch_forces, Frame, PatchIn, PatchOut};
 use super::tables::{f, ContactTable, Patch, NF};
 use super::{ContactConfig, ContactError, TwoPatch};
 
@@ -462,11 +464,32 @@ impl NonlinearContact {
         speed: f64,
         out: &mut WheelResult,
     ) {
+        let (fr, om, depth) = self.start_wheel(pose, pats, ws, speed, out);
+        for (p, &d) in pats.iter().zip(depth.iter()) {
+            if !in_contact(p, d) {
+                continue;
+            }
+            let o = patch_forces(&fr, &patch_in(pose, p, d, om, ws, rail));
+            self.add_patch(p, &o, out);
+        }
+        out.rail_force = [-out.force[1], -out.force[2]];
+    }
+
+    /// The first part of [`NonlinearContact::forces_left`]: `out` cleared with its smallest
+    /// gap, and the frame, angular velocity and vertical overlaps of the patches.
+    #[inline(always)]
+    fn start_wheel(
+        &self,
+        pose: &Pose,
+        pats: &[Patch; 2],
+        ws: &WheelsetState,
+        speed: f64,
+        out: &mut WheelResult,
+    ) -> (Frame, [f64; 3], [f64; 2]) {
         *out = WheelResult {
             min_gap: f64::INFINITY,
             ..WheelResult::default()
         };
-        let (ca, sa) = (self.cos_a, self.sin_a);
         let l = pose.l;
         let omega_spin = speed / self.spin_radius;
         let om = [
@@ -474,7 +497,15 @@ impl NonlinearContact {
             omega_spin * l[1],
             ws.vpsi + omega_spin * l[2],
         ];
-        let inv_v = 1.0 / speed.abs().max(self.v_floor);
+        let fr = Frame {
+            cos_a: self.cos_a,
+            sin_a: self.sin_a,
+            r0: self.r0,
+            b0: self.b0,
+            speed,
+            inv_v: 1.0 / speed.abs().max(self.v_floor),
+            mu: self.mu,
+        };
         // smallest gap over the genuine minima (all candidates if none is genuine)
         let any_valid = pats.iter().any(|p| p[f::VALID] >= 0.5);
         for p in pats.iter() {
@@ -487,70 +518,170 @@ impl NonlinearContact {
         } else {
             [-(pose.qz + pats[0][f::GAP]), -(pose.qz + pats[1][f::GAP])]
         };
-        for (p, &d) in pats.iter().zip(depth.iter()) {
-            // the vertical overlap, negated
-            let gap = -d;
-            if !(p[f::VALID] >= 0.5) || !(gap < 0.0) {
-                continue;
-            }
-            // (sin, cos) of the contact angle come normalised from the rail slope
-            let (sdp, cdp) = (p[f::SIN], p[f::COS]);
-            let delta_n = -gap * cdp;
-            let x = delta_n * p[f::INVG];
-            let sx = x.sqrt();
-            let normal = x * sx;
-            // contact angle in the track frame: delta = delta' + cant
-            let (sd, cd) = (sdp * ca + cdp * sa, cdp * ca - sdp * sa);
-            // contact point relative to the wheelset centre (track frame)
-            let py = p[f::QY] + self.r0 * pose.search.sin_p;
-            let pz = p[f::QZ] - self.r0 * pose.search.cos_p;
-            let r = [
-                l[0] * (self.b0 + p[f::XARM]),
-                self.b0 * l[1] + py * ca - pz * sa,
-                self.b0 * l[2] + py * sa + pz * ca,
-            ];
-            let wxr = [
-                om[1] * r[2] - om[2] * r[1],
-                om[2] * r[0] - om[0] * r[2],
-                om[0] * r[1] - om[1] * r[0],
-            ];
-            let dv = [
-                speed + wxr[0],
-                ws.vy + wxr[1] - rail.vy,
-                ws.vz + wxr[2] - rail.vz,
-            ];
-            let xi_x = dv[0] * inv_v;
-            let xi_y = (dv[1] * cd + dv[2] * sd) * inv_v;
-            let xi_sp = (-om[1] * sd + om[2] * cd) * inv_v;
-            let k = [p[f::K11], p[f::K22], p[f::K23], p[f::K33]];
-            let [fx, fy, mz] = creep_forces(&k, x, self.mu, [xi_x, xi_y, xi_sp]);
-            let force = [fx, -normal * sd + fy * cd, normal * cd + fy * sd];
-            let n = [0.0, -sd, cd];
-            let moment = [
-                r[1] * force[2] - r[2] * force[1] + mz * n[0],
-                r[2] * force[0] - r[0] * force[2] + mz * n[1],
-                r[0] * force[1] - r[1] * force[0] + mz * n[2],
-            ];
-            for k in 0..3 {
-                out.force[k] += force[k];
-                out.moment[k] += moment[k];
-            }
-            if sd > self.sin_flange {
-                out.flange_contact = true;
-            }
-            out.patches[out.n_patches] = ContactPatch {
-                normal,
-                angle_sin_cos: [sd, cd],
-                rolling_radius: p[f::RAD],
-                wheel_s: p[f::S],
-                penetration: delta_n,
-                creepage: [xi_x, xi_y, xi_sp],
-                creep_force: [fx, fy],
-            };
-            out.n_patches += 1;
-        }
-        out.rail_force = [-out.force[1], -out.force[2]];
+        (fr, om, depth)
     }
+
+    /// The forces `o` of patch record `p` added to the wheel's result.
+    #[inline(always)]
+    fn add_patch(&self, p: &Patch, o: &PatchOut<f64>, out: &mut WheelResult) {
+        for k in 0..3 {
+            out.force[k] += o.force[k];
+            out.moment[k] += o.moment[k];
+        }
+        if o.sd > self.sin_flange {
+            out.flange_contact = true;
+        }
+        out.patches[out.n_patches] = ContactPatch {
+            normal: o.normal,
+            angle_sin_cos: [o.sd, o.cd],
+            rolling_radius: p[f::RAD],
+            wheel_s: p[f::S],
+            penetration: o.delta_n,
+            creepage: o.xi,
+            creep_force: o.creep,
+        };
+        out.n_patches += 1;
+    }
+
+    /// [`NonlinearContact::forces_left`] of eight (mirrored) wheels, the patches in contact
+    /// four at a time: the first patches of wheels 0-3 and 4-7, then their second patches (a
+    /// group without a patch in contact is skipped). Each wheel's result has the bits of
+    /// `forces_left` (the same formula per lane, the sums in the same order; test
+    /// `eight_wheels_at_once_are_the_wheels_one_by_one`).
+    #[inline(never)]
+    fn forces_wheels(
+        &self,
+        poses: &[Pose; 8],
+        pats: &[[Patch; 2]; 8],
+        mirrored: &[(WheelsetState, RailState); 8],
+        speed: f64,
+        out: &mut [WheelResult; 8],
+    ) {
+        let mut om = [[0.0; 3]; 8];
+        let mut depth = [[0.0; 2]; 8];
+        let mut fr = None;
+        for w in 0..8 {
+            let (f, o, d) =
+                self.start_wheel(&poses[w], &pats[w], &mirrored[w].0, speed, &mut out[w]);
+            (om[w], depth[w]) = (o, d);
+            fr = Some(f);
+        }
+        let Some(fr) = fr else { return };
+        let active: [[bool; 2]; 8] =
+            std::array::from_fn(|w| std::array::from_fn(|p| in_contact(&pats[w][p], depth[w][p])));
+        // the forces of patch `p` of wheels `w0..w0 + 4`, added as they come: every wheel's
+        // first patch before its second, as in `forces_left`
+        for p in 0..2 {
+            for w0 in [0, 4] {
+                if !(w0..w0 + 4).any(|w| active[w][p]) {
+                    continue;
+                }
+                let ins: [PatchIn<f64>; 4] = std::array::from_fn(|j| {
+                    let w = w0 + j;
+                    let (ws, rail) = &mirrored[w];
+                    patch_in(&poses[w], &pats[w][p], depth[w][p], om[w], ws, rail)
+                });
+                let o = lanes(&patch_forces(&fr, &lanes_of(&ins)));
+                for j in 0..4 {
+                    if active[w0 + j][p] {
+                        self.add_patch(&pats[w0 + j][p], &o[j], &mut out[w0 + j]);
+                    }
+                }
+            }
+        }
+        for r in out.iter_mut() {
+            r.rail_force = [-r.force[1], -r.force[2]];
+        }
+    }
+}
+
+/// A patch record `p` with vertical overlap `depth` is in contact: genuine and overlapping.
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn in_contact(p: &Patch, depth: f64) -> bool {
+    let gap = -depth;
+    p[f::VALID] >= 0.5 && gap < 0.0
+}
+
+/// The inputs of [`patch_forces`] for record `p` at vertical overlap `depth`.
+#[inline(always)]
+fn patch_in(
+    pose: &Pose,
+    p: &Patch,
+    depth: f64,
+    om: [f64; 3],
+    ws: &WheelsetState,
+    rail: &RailState,
+) -> PatchIn<f64> {
+    PatchIn {
+        l: pose.l,
+        sin_p: pose.search.sin_p,
+        cos_p: pose.search.cos_p,
+        om,
+        ws_v: [ws.vy, ws.vz],
+        rail_v: [rail.vy, rail.vz],
+        gap: -depth,
+        sin: p[f::SIN],
+        cos: p[f::COS],
+        invg: p[f::INVG],
+        qy: p[f::QY],
+        qz: p[f::QZ],
+        xarm: p[f::XARM],
+        k: [p[f::K11], p[f::K22], p[f::K23], p[f::K33]],
+    }
+}
+
+/// Four patches' inputs as one of four lanes.
+#[inline(always)]
+fn lanes_of(ins: &[PatchIn<f64>; 4]) -> PatchIn<f64x4> {
+    #[inline(always)]
+    fn v(ins: &[PatchIn<f64>; 4], g: impl Fn(&PatchIn<f64>) -> f64) -> f64x4 {
+        f64x4::new([g(&ins[0]), g(&ins[1]), g(&ins[2]), g(&ins[3])])
+    }
+    PatchIn {
+        l: [v(ins, |p| p.l[0]), v(ins, |p| p.l[1]), v(ins, |p| p.l[2])],
+        sin_p: v(ins, |p| p.sin_p),
+        cos_p: v(ins, |p| p.cos_p),
+        om: [
+            v(ins, |p| p.om[0]),
+            v(ins, |p| p.om[1]),
+            v(ins, |p| p.om[2]),
+        ],
+        ws_v: [v(ins, |p| p.ws_v[0]), v(ins, |p| p.ws_v[1])],
+        rail_v: [v(ins, |p| p.rail_v[0]), v(ins, |p| p.rail_v[1])],
+        gap: v(ins, |p| p.gap),
+        sin: v(ins, |p| p.sin),
+        cos: v(ins, |p| p.cos),
+        invg: v(ins, |p| p.invg),
+        qy: v(ins, |p| p.qy),
+        qz: v(ins, |p| p.qz),
+        xarm: v(ins, |p| p.xarm),
+        k: [
+            v(ins, |p| p.k[0]),
+            v(ins, |p| p.k[1]),
+            v(ins, |p| p.k[2]),
+            v(ins, |p| p.k[3]),
+        ],
+    }
+}
+
+/// Four patches' forces, one per lane, as four.
+#[inline(always)]
+fn lanes(o: &PatchOut<f64x4>) -> [PatchOut<f64>; 4] {
+    let a = |v: f64x4| v.to_array();
+    let (normal, delta_n, sd, cd) = (a(o.normal), a(o.delta_n), a(o.sd), a(o.cd));
+    let (xi, creep) = (o.xi.map(a), o.creep.map(a));
+    let (force, moment) = (o.force.map(a), o.moment.map(a));
+    std::array::from_fn(|j| PatchOut {
+        normal: normal[j],
+        delta_n: delta_n[j],
+        sd: sd[j],
+        cd: cd[j],
+        xi: xi.map(|v| v[j]),
+        creep: creep.map(|v| v[j]),
+        force: force.map(|v| v[j]),
+        moment: moment.map(|v| v[j]),
+    })
 }
 
 impl NonlinearContact {
@@ -705,11 +836,10 @@ impl WheelRail for NonlinearContact {
                 self.direct_patches(&poses[w], &mut pats[w]);
             }
         }
-        for w in 0..8 {
-            let (m, mr) = &mirrored[w];
-            self.forces_left(&poses[w], &pats[w], m, mr, speed, &mut out[w]);
+        self.forces_wheels(&poses, &pats, &mirrored, speed, out);
+        for (w, r) in out.iter_mut().enumerate() {
             if Side::of_wheel(w) == Side::Right {
-                flip_right(&mut out[w]);
+                flip_right(r);
             }
         }
     }
