@@ -893,7 +893,7 @@ mod tests {
                 .wrapping_add(1_442_695_040_888_963_407);
             scale * ((seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
         };
-        let (mut flange, mut lifted, mut patches) = (0, 0, 0);
+        let (mut flange, mut lifted, mut patches, mut two) = (0, 0, 0, 0);
         for m in [model.clone(), model.without_tables()] {
             // 60 running poses, then 30 with roll and yaw in the other branches of `sin_cos`
             for i in 0..90 {
@@ -923,13 +923,14 @@ mod tests {
                     flange += usize::from(one.flange_contact);
                     lifted += usize::from(one.n_patches == 0);
                     patches += one.n_patches;
+                    two += usize::from(one.n_patches == 2);
                 }
             }
         }
-        // the poses did reach every regime
+        // the poses did reach every regime (two patches: both groups of four in the batch)
         assert!(
-            flange > 20 && lifted > 20 && patches > 400,
-            "{flange} {lifted} {patches}"
+            flange > 20 && lifted > 20 && patches > 400 && two > 50,
+            "{flange} {lifted} {patches} {two}"
         );
     }
 
