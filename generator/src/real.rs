@@ -8,7 +8,7 @@
 //! `f64`. Only correctly rounded operations are used (`+ - * /`, `sqrt`, negation), which SIMD
 //! and scalar instructions compute alike; nothing is fused.
 
-use std::ops::{Add, Mul, Neg, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 use wide::{f64x4, CmpGt, CmpLe};
 
 /// `f64` or `f64x4`, with the operations the shared formulas use.
@@ -17,7 +17,7 @@ pub trait Real:
     + Add<Output = Self>
     + Sub<Output = Self>
     + Mul<Output = Self>
-    + std::ops::Div<Output = Self>
+    + Div<Output = Self>
     + Neg<Output = Self>
 {
     /// The result of a comparison (`bool`, or a lane mask).

@@ -464,7 +464,8 @@ impl NonlinearContact {
         speed: f64,
         out: &mut WheelResult,
     ) {
-        let (fr, om, depth) = self.start_wheel(pose, pats, ws, speed, out);
+        let fr = self.frame(speed);
+        let (om, depth) = self.start_wheel(pose, pats, ws, speed, out);
         for (p, &d) in pats.iter().zip(depth.iter()) {
             if !in_contact(p, d) {
                 continue;
@@ -475,8 +476,22 @@ impl NonlinearContact {
         out.rail_force = [-out.force[1], -out.force[2]];
     }
 
+    /// What the patch forces of every wheel share at forward `speed`.
+    #[inline(always)]
+    fn frame(&self, speed: f64) -> Frame {
+        Frame {
+            cos_a: self.cos_a,
+            sin_a: self.sin_a,
+            r0: self.r0,
+            b0: self.b0,
+            speed,
+            inv_v: 1.0 / speed.abs().max(self.v_floor),
+            mu: self.mu,
+        }
+    }
+
     /// The first part of [`NonlinearContact::forces_left`]: `out` cleared with its smallest
-    /// gap, and the frame, angular velocity and vertical overlaps of the patches.
+    /// gap, and the wheelset's angular velocity and the vertical overlaps of the patches.
     #[inline(always)]
     fn start_wheel(
         &self,
@@ -485,7 +500,7 @@ impl NonlinearContact {
         ws: &WheelsetState,
         speed: f64,
         out: &mut WheelResult,
-    ) -> (Frame, [f64; 3], [f64; 2]) {
+    ) -> ([f64; 3], [f64; 2]) {
         *out = WheelResult {
             min_gap: f64::INFINITY,
             ..WheelResult::default()
@@ -497,15 +512,6 @@ impl NonlinearContact {
             omega_spin * l[1],
             ws.vpsi + omega_spin * l[2],
         ];
-        let fr = Frame {
-            cos_a: self.cos_a,
-            sin_a: self.sin_a,
-            r0: self.r0,
-            b0: self.b0,
-            speed,
-            inv_v: 1.0 / speed.abs().max(self.v_floor),
-            mu: self.mu,
-        };
         // smallest gap over the genuine minima (all candidates if none is genuine)
         let any_valid = pats.iter().any(|p| p[f::VALID] >= 0.5);
         for p in pats.iter() {
@@ -518,7 +524,7 @@ impl NonlinearContact {
         } else {
             [-(pose.qz + pats[0][f::GAP]), -(pose.qz + pats[1][f::GAP])]
         };
-        (fr, om, depth)
+        (om, depth)
     }
 
     /// The forces `o` of patch record `p` added to the wheel's result.
@@ -557,16 +563,13 @@ impl NonlinearContact {
         speed: f64,
         out: &mut [WheelResult; 8],
     ) {
+        let fr = self.frame(speed);
         let mut om = [[0.0; 3]; 8];
         let mut depth = [[0.0; 2]; 8];
-        let mut fr = None;
         for w in 0..8 {
-            let (f, o, d) =
+            (om[w], depth[w]) =
                 self.start_wheel(&poses[w], &pats[w], &mirrored[w].0, speed, &mut out[w]);
-            (om[w], depth[w]) = (o, d);
-            fr = Some(f);
         }
-        let Some(fr) = fr else { return };
         let active: [[bool; 2]; 8] =
             std::array::from_fn(|w| std::array::from_fn(|p| in_contact(&pats[w][p], depth[w][p])));
         // the forces of patch `p` of wheels `w0..w0 + 4`, added as they come: every wheel's
@@ -635,33 +638,33 @@ fn patch_in(
 #[inline(always)]
 fn lanes_of(ins: &[PatchIn<f64>; 4]) -> PatchIn<f64x4> {
     #[inline(always)]
-    fn v(ins: &[PatchIn<f64>; 4], g: impl Fn(&PatchIn<f64>) -> f64) -> f64x4 {
-        f64x4::new([g(&ins[0]), g(&ins[1]), g(&ins[2]), g(&ins[3])])
+    fn v<const N: usize>(
+        ins: &[PatchIn<f64>; 4],
+        g: impl Fn(&PatchIn<f64>) -> [f64; N],
+    ) -> [f64x4; N] {
+        let a = [g(&ins[0]), g(&ins[1]), g(&ins[2]), g(&ins[3])];
+        std::array::from_fn(|i| f64x4::new([a[0][i], a[1][i], a[2][i], a[3][i]]))
     }
+    let [sin_p, cos_p, gap, sin, cos, invg, qy, qz, xarm] = v(ins, |p| {
+        [
+            p.sin_p, p.cos_p, p.gap, p.sin, p.cos, p.invg, p.qy, p.qz, p.xarm,
+        ]
+    });
     PatchIn {
-        l: [v(ins, |p| p.l[0]), v(ins, |p| p.l[1]), v(ins, |p| p.l[2])],
-        sin_p: v(ins, |p| p.sin_p),
-        cos_p: v(ins, |p| p.cos_p),
-        om: [
-            v(ins, |p| p.om[0]),
-            v(ins, |p| p.om[1]),
-            v(ins, |p| p.om[2]),
-        ],
-        ws_v: [v(ins, |p| p.ws_v[0]), v(ins, |p| p.ws_v[1])],
-        rail_v: [v(ins, |p| p.rail_v[0]), v(ins, |p| p.rail_v[1])],
-        gap: v(ins, |p| p.gap),
-        sin: v(ins, |p| p.sin),
-        cos: v(ins, |p| p.cos),
-        invg: v(ins, |p| p.invg),
-        qy: v(ins, |p| p.qy),
-        qz: v(ins, |p| p.qz),
-        xarm: v(ins, |p| p.xarm),
-        k: [
-            v(ins, |p| p.k[0]),
-            v(ins, |p| p.k[1]),
-            v(ins, |p| p.k[2]),
-            v(ins, |p| p.k[3]),
-        ],
+        l: v(ins, |p| p.l),
+        sin_p,
+        cos_p,
+        om: v(ins, |p| p.om),
+        ws_v: v(ins, |p| p.ws_v),
+        rail_v: v(ins, |p| p.rail_v),
+        gap,
+        sin,
+        cos,
+        invg,
+        qy,
+        qz,
+        xarm,
+        k: v(ins, |p| p.k),
     }
 }
 
